@@ -271,20 +271,6 @@ def tool_velocity_acceleration_numpy(
     return twist.reshape(*lead, 6), accel.reshape(*lead, 6)
 
 
-def _axis_data(robot: Robot) -> tuple[FloatArray, FloatArray]:
-    """Each joint's axis point and unit direction in the frame of the previous link.
-
-    Returns:
-        ``ax_point (dof, 3)`` (the origin of ``T_pre_i``, m) and ``ax_dir (dof, 3)``
-        (``T_pre_i``'s rotation applied to the joint axis).
-    """
-    pres = np.array([j.T_pre for j in robot.joints])  # (dof, 4, 4)
-    axes = np.array([j.axis for j in robot.joints])  # (dof, 3)
-    ax_point = np.ascontiguousarray(pres[:, :3, 3])
-    ax_dir = np.einsum("kab,kb->ka", pres[:, :3, :3], axes)
-    return ax_point, ax_dir
-
-
 def _tool_state_flat(
     robot: Robot, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike
 ) -> tuple[tuple[int, ...], FloatArray, FloatArray, FloatArray]:
@@ -301,17 +287,11 @@ def _tool_state_flat(
     dof = robot.dof
     fq, fqd, fqdd = (np.ascontiguousarray(x.reshape(-1, dof)) for x in (qa, qda, qdda))
     n_s = fq.shape[0]
-    C0, C1, C2, rev, off = robot._coeffs
-    ax_point, ax_dir = _axis_data(robot)
+    _, _, _, rev, off = robot._coeffs
     T = np.empty((n_s, 4, 4))
     twist = np.empty((n_s, 6))
     accel = np.empty((n_s, 6))
-    # fmt: off
-    tool_state_kernel(
-        fq, fqd, fqdd, C0, C1, C2, rev, off, ax_point, ax_dir, robot.base, robot.tool,
-        T, twist, accel,
-    )
-    # fmt: on
+    tool_state_kernel(fq, fqd, fqdd, robot._z_chain, rev, off, T, twist, accel)
     return lead, T, twist, accel
 
 
@@ -345,15 +325,9 @@ def tool_path_derivatives(
     dof = robot.dof
     fq, fqd, fqdd = (np.ascontiguousarray(x.reshape(-1, dof)) for x in (qa, qda, qdda))
     n_s = fq.shape[0]
-    C0, C1, C2, rev, off = robot._coeffs
-    ax_point, ax_dir = _axis_data(robot)
+    _, _, _, rev, off = robot._coeffs
     v, w, a, al = (np.empty((n_s, 3)) for _ in range(4))
-    # fmt: off
-    tool_path_kernel(
-        fq, fqd, fqdd, C0, C1, C2, rev, off, ax_point, ax_dir, robot.base, robot.tool,
-        v, w, a, al,
-    )
-    # fmt: on
+    tool_path_kernel(fq, fqd, fqdd, robot._z_chain, rev, off, v, w, a, al)
     v, w, a, al = (x.reshape(*lead, 3) for x in (v, w, a, al))
     return v, a, w, al
 

@@ -395,6 +395,38 @@ class Robot:
         return C0, C1, C2, revolute, offsets
 
     @cached_property
+    def _z_chain(self) -> FloatArray:
+        """The chain as fixed frames between motions about (or along) local z, ``(dof + 1, 3, 4)``.
+
+        With ``M_i`` a rotation taking ``z`` to ``axis_i``, ``Motion(axis_i, θ) = M_i Motion(z, θ)
+        M_iᵀ``, so ``T_base_tool(q) = F_0 Z(θ_1) F_1 Z(θ_2) ... Z(θ_n) F_n`` with
+        ``F_0 = base T_pre_1 M_1``, ``F_i = M_iᵀ T_post_i T_pre_{i+1} M_{i+1}`` and
+        ``F_n = M_nᵀ T_post_n tool`` (``Z`` a rotation about or translation along z). In the
+        running product ``F_0 Z ... F_{i-1}``, the z column is joint ``i``'s axis and the origin
+        a point on it, in the base-reference frame; each motion only mixes two columns (or
+        shifts the origin), which is what the compiled tool kernels exploit. Top 3x4 blocks.
+        """
+        def align(a: FloatArray) -> FloatArray:
+            # a right-handed frame whose z is the unit axis a
+            t = np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+            x = np.cross(t, a)
+            x /= np.linalg.norm(x)
+            M = np.eye(4)
+            M[:3, 0], M[:3, 1], M[:3, 2] = x, np.cross(a, x), a
+            return M
+
+        Ms = [align(np.asarray(j.axis, dtype=float)) for j in self.joints]
+        F = np.empty((self.dof + 1, 4, 4))
+        left = np.asarray(self.base, dtype=float)
+        for i, j in enumerate(self.joints):
+            F[i] = left @ np.asarray(j.T_pre) @ Ms[i]
+            left = Ms[i].T @ np.asarray(j.T_post)
+        F[self.dof] = left @ np.asarray(self.tool)
+        out = np.ascontiguousarray(F[:, :3, :])
+        out.setflags(write=False)
+        return out
+
+    @cached_property
     def _ik_solver(self) -> Any:
         """Closed-form IK data (``armtraj.robot.ik.closed_form_solver``) or ``None``; cached."""
         from armtraj.robot import ik
