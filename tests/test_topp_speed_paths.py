@@ -137,3 +137,41 @@ def test_joint_rows_kernels_equal_reference(seed: int) -> None:
         np.testing.assert_array_equal(got.lin, ref.lin)
         np.testing.assert_array_equal(got.lin_group, ref.lin_group)
         assert got.ell.shape == ref.ell.shape
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_speed_rows_kernel_equals_generic_rows(seed: int) -> None:
+    """The compiled speed rows (no K-sized arrays) equal rows() + the NumPy curvature bound."""
+    from armtraj.timing import topp
+    from armtraj.timing.constraints import (
+        JointVelocityConstraint,
+        PathSamples,
+        StageConstraint,
+        ToolSpeedConstraint,
+    )
+
+    rng = np.random.default_rng(100 + seed)
+    robot = armtraj.load_robot("puma560")
+    dof = robot.dof
+    grid = np.sort(np.concatenate([[0.0, 1.0], rng.uniform(0.0, 1.0, 60)]))
+    m = 5
+    pts, idx, _ = topp._point_layout(grid, m)
+    ps = PathSamples.__new__(PathSamples)
+    ps.s, ps.robot = pts, robot
+    k = pts.size
+    ps.q = rng.uniform(-1.0, 1.0, (k, dof))
+    ps.dq = rng.normal(size=(k, dof))
+    ps.dq[::5, 2] = 0.0  # q' = 0: infinite bounds inside intervals (no pre-tightening there)
+    ps.ddq = rng.normal(size=(k, dof))
+    hi = np.where(rng.uniform(size=dof) < 0.3, np.inf, rng.uniform(0.1, 2.0, dof))
+    lo = -rng.uniform(0.1, 2.0, dof)
+    scale = 0.125 * (m - 1) ** 2
+    ng = grid.size
+    for cons in (JointVelocityConstraint(hi, lo), ToolSpeedConstraint(0.7),
+                 ToolSpeedConstraint(1.3, angular=True)):
+        got = cons.speed_rows(ps, idx, scale, ng)
+        ref = StageConstraint.speed_rows(cons, ps, idx, scale, ng)
+        for g, r in zip(got, ref, strict=True):
+            assert g.shape == r.shape
+            np.testing.assert_allclose(g, r, rtol=1e-15, atol=0.0)
+        assert np.any(got[2] > 0.0)  # some intervals are pre-tightened

@@ -5,7 +5,7 @@ The kernels are the batch twins of the NumPy forward recursion in
 They work on blocks of :data:`BLOCK` samples laid out sample-innermost, so that every step is a
 loop over samples that LLVM vectorises:
 
-1. the joint angles of all samples and their sines and cosines (vectorised,
+1. the block's joint angles and their sines and cosines (vectorised,
    :mod:`armtraj.robot._trig_nb`);
 2. the chain of ``Robot._z_chain``: fixed frames ``F_i`` between motions about (or along) the
    local z axis. In the running product ``F_0 Z(θ_1) ... F_{i-1}`` the z column is joint ``i``'s
@@ -46,23 +46,28 @@ def _tool_core(
 ) -> None:  # pragma: no cover - compiled
     """Tool twist ``(v, ω)`` and acceleration ``(a, α)`` per sample, and the pose if asked."""
     n_s, dof = q.shape
-    th = np.empty((dof, n_s))
-    dqv = np.empty((dof, n_s))
-    ddqv = np.empty((dof, n_s))
-    for n in range(n_s):
-        for i in range(dof):
-            th[i, n] = q[n, i] + off[i]
-            dqv[i, n] = qd[n, i]
-            ddqv[i, n] = qdd[n, i]
-    sn = np.empty((dof, n_s))
-    cs = np.empty((dof, n_s))
-    sincos_into(th.ravel(), sn.ravel(), cs.ravel())
+    # block scratch only (a few tens of kB, whatever the batch size)
+    th = np.empty((dof, BLOCK))
+    dqv = np.empty((dof, BLOCK))
+    ddqv = np.empty((dof, BLOCK))
+    sn = np.empty((dof, BLOCK))
+    cs = np.empty((dof, BLOCK))
     t = np.empty((12, BLOCK))  # running 3x4 product, row-major entries
     zz = np.empty((dof, 3, BLOCK))
     pp = np.empty((dof + 1, 3, BLOCK))
     st = np.empty((12, BLOCK))  # v, ω, a, α
     for start in range(0, n_s, BLOCK):
         m = min(BLOCK, n_s - start)
+        for k in range(m):
+            for i in range(dof):
+                th[i, k] = q[start + k, i] + off[i]
+                dqv[i, k] = qd[start + k, i]
+                ddqv[i, k] = qdd[start + k, i]
+        if m < BLOCK:  # the tail of the last block: defined values for the vector kernel
+            for i in range(dof):
+                for k in range(m, BLOCK):
+                    th[i, k] = 0.0
+        sincos_into(th.ravel(), sn.ravel(), cs.ravel())
         for r in range(12):
             fr = F[0, r // 4, r % 4]
             for k in range(m):
@@ -88,14 +93,14 @@ def _tool_core(
             if rev[i]:
                 for rr in range(3):
                     for k in range(m):
-                        c, s = cs[i, start + k], sn[i, start + k]
+                        c, s = cs[i, k], sn[i, k]
                         e0, e1 = t[4 * rr, k], t[4 * rr + 1, k]
                         t[4 * rr, k] = c * e0 + s * e1
                         t[4 * rr + 1, k] = c * e1 - s * e0
             else:
                 for rr in range(3):
                     for k in range(m):
-                        t[4 * rr + 3, k] += th[i, start + k] * t[4 * rr + 2, k]
+                        t[4 * rr + 3, k] += th[i, k] * t[4 * rr + 2, k]
         # --- the tool frame F_n (its origin is the tool point)
         for rr in range(3):
             for k in range(m):
@@ -119,8 +124,8 @@ def _tool_core(
                 ax, ay, az = st[6, k], st[7, k], st[8, k]
                 lx, ly, lz = st[9, k], st[10, k], st[11, k]
                 zx, zy, zc = zz[i, 0, k], zz[i, 1, k], zz[i, 2, k]
-                qdi = dqv[i, start + k]
-                qddi = ddqv[i, start + k]
+                qdi = dqv[i, k]
+                qddi = ddqv[i, k]
                 # axis i is fixed in link i - 1: ż = ω_{i-1} × z
                 dx = wy * zc - wz * zy
                 dy = wz * zx - wx * zc

@@ -92,33 +92,98 @@ def _domain(lin: FloatArray, ell: FloatArray) -> tuple[float, float, bool]:
 
 
 @numba.njit(cache=True)
+def _normalise(lin: FloatArray, ell: FloatArray, up: FloatArray, low: FloatArray,
+               en: FloatArray) -> tuple[int, int]:
+    """A stage's rows prepared once per stage for the many :func:`_ubounds_n` calls.
+
+    A row ``α u + β x <= γ`` bounds ``u`` by ``γ/α - (β/α) x``: from above when ``α > 0``
+    (written to ``up``), from below when ``α < 0`` (``low``), as ``(β/α, γ/α)`` pairs.
+
+    Each ellipse row goes to ``en[r, :4]`` with three more entries ``(m, S, k)``,
+    ``m = pq/pp``, ``S = sqrt(a2/pp)``, ``k = cr / (pp sqrt(pp a2))`` (``cr = pp qq - pq²``):
+    at ``x`` its u-interval is ``-m x ± sqrt(pp a2 - cr x²) / pp``, and as ``sqrt(A - B) >=
+    sqrt(A) - B / sqrt(A)`` for ``0 <= B <= A``, its upper end is at least ``-m x + S - k x²``
+    and its lower end at most ``-m x - S + k x²`` while ``k x² <= S``. Where those bounds
+    already lie outside the interval of the other rows the ellipse cannot bind and its roots are
+    not computed (an ellipse with ``pp <= 0`` or ``a2 = 0`` gets ``S = -inf``: never skipped).
+
+    Returns:
+        ``(nu, nl)``: the numbers of rows written to ``up`` and ``low``.
+    """
+    nu = 0
+    nl = 0
+    for r in range(lin.shape[0]):
+        a = lin[r, 0]
+        if a > 0.0:
+            up[nu, 0] = lin[r, 1] / a
+            up[nu, 1] = lin[r, 2] / a
+            nu += 1
+        elif a < 0.0:
+            low[nl, 0] = lin[r, 1] / a
+            low[nl, 1] = lin[r, 2] / a
+            nl += 1
+    for r in range(ell.shape[0]):
+        pp, pq, qq, a2 = ell[r, 0], ell[r, 1], ell[r, 2], ell[r, 3]
+        en[r, 0], en[r, 1], en[r, 2], en[r, 3] = pp, pq, qq, a2
+        root = math.sqrt(pp * a2) if pp > 0.0 and a2 > 0.0 else 0.0
+        if root > 0.0:
+            en[r, 4] = pq / pp
+            en[r, 5] = root / pp
+            en[r, 6] = max(pp * qq - pq * pq, 0.0) / (pp * root)
+        else:
+            en[r, 4] = 0.0
+            en[r, 5] = -_INF
+            en[r, 6] = 0.0
+    return nu, nl
+
+
+@numba.njit(cache=True)
 def _ubounds(
     lin: FloatArray, ell: FloatArray, x: float, lo_n: float, hi_n: float, td: float
 ) -> tuple[float, float, float, float]:
     """``(U, dU/dx, L, dL/dx)``: the u-interval of a stage at ``x`` and its slopes.
 
-    ``lo_n, hi_n`` bound ``x + td u`` (the next controllable set); ``td = 2 Δ``.
+    ``lo_n, hi_n`` bound ``x + td u`` (the next controllable set); ``td = 2 Δ``. The passes
+    normalise a stage's rows once (:func:`_normalise`) and call :func:`_ubounds_n`.
     """
+    R = lin.shape[0]
+    up = np.empty((R, 2))
+    low = np.empty((R, 2))
+    en = np.empty((ell.shape[0], 7))
+    nu, nl = _normalise(lin, ell, up, low, en)
+    return _ubounds_n(up, nu, low, nl, en, x, lo_n, hi_n, td)
+
+
+@numba.njit(cache=True)
+def _ubounds_n(
+    up: FloatArray, nu: int, low: FloatArray, nl: int, ell: FloatArray, x: float, lo_n: float,
+    hi_n: float, td: float,
+) -> tuple[float, float, float, float]:
+    """:func:`_ubounds` from the rows prepared by :func:`_normalise` (``ell`` is its ``en``)."""
     U = (hi_n - x) / td
     dU = -1.0 / td
     L = (lo_n - x) / td
     dL = -1.0 / td
-    for r in range(lin.shape[0]):
-        a = lin[r, 0]
-        if a > 0.0:
-            v = (lin[r, 2] - lin[r, 1] * x) / a
-            if v < U:
-                U = v
-                dU = -lin[r, 1] / a
-        elif a < 0.0:
-            v = (lin[r, 2] - lin[r, 1] * x) / a
-            if v > L:
-                L = v
-                dL = -lin[r, 1] / a
+    for r in range(nu):
+        v = up[r, 1] - up[r, 0] * x
+        if v < U:
+            U = v
+            dU = -up[r, 0]
+    for r in range(nl):
+        v = low[r, 1] - low[r, 0] * x
+        if v > L:
+            L = v
+            dL = -low[r, 0]
     for r in range(ell.shape[0]):
         pp, pq, qq, a2 = ell[r, 0], ell[r, 1], ell[r, 2], ell[r, 3]
         if pp <= 0.0:
             continue
+        kx2 = ell[r, 6] * x * x
+        if kx2 <= ell[r, 5]:
+            mx = ell[r, 4] * x
+            if (-mx + ell[r, 5] - kx2 >= U + 1e-12 * (1.0 + abs(U))
+                    and -mx - ell[r, 5] + kx2 <= L - 1e-12 * (1.0 + abs(L))):
+                continue  # cannot bind here (see _normalise)
         d = pp * a2 - (pp * qq - pq * pq) * x * x
         if d < 0.0:
             d = 0.0
@@ -155,7 +220,10 @@ def _gap(U: float, L: float) -> tuple[float, float]:
 
 @numba.njit(cache=True)
 def _bracket(
-    lin: FloatArray,
+    up: FloatArray,
+    nu: int,
+    low: FloatArray,
+    nl: int,
     ell: FloatArray,
     lo_n: float,
     hi_n: float,
@@ -172,14 +240,14 @@ def _bracket(
             break
         m1 = lo + (hi - lo) / 3.0
         m2 = hi - (hi - lo) / 3.0
-        U1, _, L1, _ = _ubounds(lin, ell, m1, lo_n, hi_n, td)
-        U2, _, L2, _ = _ubounds(lin, ell, m2, lo_n, hi_n, td)
+        U1, _, L1, _ = _ubounds_n(up, nu, low, nl, ell, m1, lo_n, hi_n, td)
+        U2, _, L2, _ = _ubounds_n(up, nu, low, nl, ell, m2, lo_n, hi_n, td)
         if U1 - L1 < U2 - L2:
             lo = m1
         else:
             hi = m2
     xm = 0.5 * (lo + hi)
-    U, _, L, _ = _ubounds(lin, ell, xm, lo_n, hi_n, td)
+    U, _, L, _ = _ubounds_n(up, nu, low, nl, ell, xm, lo_n, hi_n, td)
     g, tol = _gap(U, L)
     if g < -tol:
         return xm, False
@@ -189,7 +257,7 @@ def _bracket(
         mid = 0.5 * (f + e)
         if mid == f or mid == e:
             break
-        U, _, L, _ = _ubounds(lin, ell, mid, lo_n, hi_n, td)
+        U, _, L, _ = _ubounds_n(up, nu, low, nl, ell, mid, lo_n, hi_n, td)
         g, tol = _gap(U, L)
         if g >= -tol:
             f = mid
@@ -200,7 +268,10 @@ def _bracket(
 
 @numba.njit(cache=True)
 def _stage_end(
-    lin: FloatArray,
+    up: FloatArray,
+    nu: int,
+    low: FloatArray,
+    nl: int,
     ell: FloatArray,
     lo_n: float,
     hi_n: float,
@@ -212,7 +283,7 @@ def _stage_end(
     """The largest (``upper``) or smallest feasible x of one stage within ``[xlo, xhi]``."""
     x = xhi if upper else xlo
     for _ in range(100):
-        U, dU, L, dL = _ubounds(lin, ell, x, lo_n, hi_n, td)
+        U, dU, L, dL = _ubounds_n(up, nu, low, nl, ell, x, lo_n, hi_n, td)
         g, tol = _gap(U, L)
         if g >= 0.0:
             return x, True
@@ -222,7 +293,7 @@ def _stage_end(
             if math.isfinite(slope) and slope != 0.0:
                 xt = x - 2.0 * g / slope
                 if xlo <= xt <= xhi:
-                    U2, _, L2, _ = _ubounds(lin, ell, xt, lo_n, hi_n, td)
+                    U2, _, L2, _ = _ubounds_n(up, nu, low, nl, ell, xt, lo_n, hi_n, td)
                     if U2 - L2 >= 0.0:
                         return xt, True
             return x, True
@@ -238,7 +309,7 @@ def _stage_end(
                     return x, False
                 xn = xlo
             if not xn < x:
-                return _bracket(lin, ell, lo_n, hi_n, td, xlo, x, True)
+                return _bracket(up, nu, low, nl, ell, lo_n, hi_n, td, xlo, x, True)
         else:
             if slope <= 0.0 and math.isfinite(slope):
                 return x, False
@@ -251,9 +322,9 @@ def _stage_end(
                     return x, False
                 xn = xhi
             if not xn > x:
-                return _bracket(lin, ell, lo_n, hi_n, td, x, xhi, False)
+                return _bracket(up, nu, low, nl, ell, lo_n, hi_n, td, x, xhi, False)
         x = xn
-    return _bracket(lin, ell, lo_n, hi_n, td, xlo, xhi, upper)
+    return _bracket(up, nu, low, nl, ell, lo_n, hi_n, td, xlo, xhi, upper)
 
 
 @numba.njit(cache=True)
@@ -290,6 +361,10 @@ def _backward_from(lin: FloatArray, ell: FloatArray, delta: FloatArray, lo: Floa
     soon as a set comes out equal to the one already stored: every earlier set is then
     unchanged too. ``stop_below = -1`` recomputes all.
     """
+    R = lin.shape[1]
+    up = np.empty((R, 2))
+    low = np.empty((R, 2))
+    en = np.empty((ell.shape[1], 7))
     for i in range(start, -1, -1):
         td = 2.0 * delta[i]
         xlo, xhi, ok = _domain(lin[i], ell[i])
@@ -297,10 +372,11 @@ def _backward_from(lin: FloatArray, ell: FloatArray, delta: FloatArray, lo: Floa
             return STATUS_EMPTY, i
         if xhi > 1e300:
             xhi = 1e300
-        a, oka = _stage_end(lin[i], ell[i], lo[i + 1], hi[i + 1], td, xlo, xhi, False)
+        nu, nl = _normalise(lin[i], ell[i], up, low, en)
+        a, oka = _stage_end(up, nu, low, nl, en, lo[i + 1], hi[i + 1], td, xlo, xhi, False)
         if not oka:
             return STATUS_EMPTY, i
-        b, okb = _stage_end(lin[i], ell[i], lo[i + 1], hi[i + 1], td, a, xhi, True)
+        b, okb = _stage_end(up, nu, low, nl, en, lo[i + 1], hi[i + 1], td, a, xhi, True)
         if not okb:
             return STATUS_EMPTY, i
         same = lo[i] == a and hi[i] == b
@@ -362,12 +438,17 @@ def reach_forward(
     if x_start > hi[0] + tol0 or x_start < lo[0] - tol0:
         return x, u, STATUS_START
     x[0] = x_start
+    R = lin.shape[1]
+    up = np.empty((R, 2))
+    low = np.empty((R, 2))
+    en = np.empty((ell.shape[1], 7))
     for i in range(n):
         td = 2.0 * delta[i]
         if i == n - 1:
             xn = x_end
         else:
-            U, _, L, _ = _ubounds(lin[i], ell[i], x[i], lo[i + 1], hi[i + 1], td)
+            nu, nl = _normalise(lin[i], ell[i], up, low, en)
+            U, _, L, _ = _ubounds_n(up, nu, low, nl, en, x[i], lo[i + 1], hi[i + 1], td)
             xn = x[i] + td * U
             if xn > hi[i + 1]:
                 xn = hi[i + 1]
@@ -608,34 +689,66 @@ def _stage_one(lin: FloatArray, ell: FloatArray, lin_g: FloatArray, ell_g: Float
     lin[i, 2 * R, 2] = x_cap
 
 
-@numba.njit(cache=True)
-def speed_curvature(lin_p: FloatArray, idx: np.ndarray, scale: float, ng: int
-                    ) -> tuple[FloatArray, FloatArray]:
-    """Speed bounds of pure-x rows and their curvature pre-tightening (compiled).
+#: Kinds of :func:`speed_rows`: joint velocity (one row per limited joint), tool speed (one row).
+SPEED_JOINT = 0
+SPEED_TOOL = 1
 
-    For rows ``β x <= γ_lim + γ_off`` (``α = 0``), the bound ``x̄ = (γ_lim + γ_off) / β``
-    (``inf`` where ``β <= 0``) at every point, and per interval ``scale`` times the largest
+
+@numba.njit(cache=True, inline="always")
+def _speed_row(kind: int, d: FloatArray, cols: np.ndarray, hi: FloatArray, lo: FloatArray,
+               p: int, r: int) -> tuple[float, float]:
+    """``(β, γ)`` of speed row ``r`` at point ``p``: ``β x <= γ`` (see :func:`speed_rows`)."""
+    if kind == SPEED_JOINT:
+        v = d[p, cols[r]]
+        g = hi[r] if v >= 0 else -lo[r]
+        return v * v, g * g
+    acc = 0.0
+    for e in range(d.shape[1]):
+        acc += d[p, e] * d[p, e]
+    return acc, hi[r] * hi[r]
+
+
+@numba.njit(cache=True)
+def speed_rows(kind: int, d: FloatArray, cols: np.ndarray, hi: FloatArray, lo: FloatArray,
+               idx: np.ndarray, scale: float, ng: int
+               ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Rows of a speed limit at the grid points, its bound and its curvature pre-tightening.
+
+    A speed limit bounds ``x`` alone: ``β x <= γ``, with ``β = q'²`` and ``γ`` the squared bound
+    on the side of ``q'`` per joint (``kind = SPEED_JOINT``: ``d = q' (K, dof)``, ``cols`` the
+    limited joints, ``hi``/``lo`` their bounds) or ``β = ‖p'‖²`` and ``γ = V²`` (``kind =
+    SPEED_TOOL``: ``d = p' (K, 3)``, ``hi = (V,)``). The bound ``x̄ = γ / β`` (``inf`` where
+    ``β <= 0``) is evaluated at every sample point and, per interval, ``scale`` times the largest
     positive second difference of ``x̄`` over its samples, capped at a quarter of its smallest
-    ``x̄`` (0 where a bound is infinite); see ``topp._Setup.assemble``.
+    ``x̄`` (0 where a bound is infinite), is the row's pre-tightening (see
+    ``topp._Setup.assemble``). Nothing of size ``K`` is formed; the twin of the constraints'
+    ``rows`` followed by :func:`speed_curvature_reference`, value for value.
 
     Args:
-        lin_p: ``(K, r, 4)`` point rows at all sample points (grid points first).
+        kind: :data:`SPEED_JOINT` or :data:`SPEED_TOOL`.
+        d: ``(K, w)`` ``q'`` or ``p'`` at all sample points (grid points first).
+        cols: ``(r,)`` the limited joints (``SPEED_JOINT``; ignored otherwise).
+        hi: ``(r,)`` upper bounds (``(1,)`` for the tool).
+        lo: ``(r,)`` lower bounds (``SPEED_JOINT``).
         idx: ``(N, c)`` point index of each sample of each interval.
         scale: ``(c - 1)² / 8``.
         ng: Number of grid points (the first ``ng`` points).
 
     Returns:
-        ``(x_bound (ng,), corr (N, r))``: the smallest bound per grid point, and the
-        pre-tightening of each row per interval (x units).
+        ``(lin_g (ng, r, 4), x_bound (ng,), corr (N, r))``: the rows ``(0, β, γ, 0)`` at the grid
+        points, the smallest bound per grid point and the pre-tightening per interval.
     """
     n, c = idx.shape
-    R = lin_p.shape[1]
+    R = cols.size if kind == SPEED_JOINT else 1
+    lin_g = np.zeros((ng, R, 4))
     xb_g = np.full(ng, _INF)
     for p in range(ng):
         for r in range(R):
-            b = lin_p[p, r, 1]
+            b, g = _speed_row(kind, d, cols, hi, lo, p, r)
+            lin_g[p, r, 1] = b
+            lin_g[p, r, 2] = g
             if b > 0.0:
-                v = (lin_p[p, r, 2] + lin_p[p, r, 3]) / b
+                v = g / b
                 if v < xb_g[p]:
                     xb_g[p] = v
     corr = np.zeros((n, R))
@@ -644,9 +757,8 @@ def speed_curvature(lin_p: FloatArray, idx: np.ndarray, scale: float, ng: int
         for r in range(R):
             finite = True
             for k in range(c):
-                p = idx[i, k]
-                b = lin_p[p, r, 1]
-                v = (lin_p[p, r, 2] + lin_p[p, r, 3]) / b if b > 0.0 else _INF
+                b, g = _speed_row(kind, d, cols, hi, lo, idx[i, k], r)
+                v = g / b if b > 0.0 else _INF
                 if not math.isfinite(v):
                     finite = False
                     break
@@ -662,7 +774,30 @@ def speed_curvature(lin_p: FloatArray, idx: np.ndarray, scale: float, ng: int
                 if xb[k] < xmin:
                     xmin = xb[k]
             corr[i, r] = min(scale * w, 0.25 * xmin)
-    return xb_g, corr
+    return lin_g, xb_g, corr
+
+
+def speed_curvature_reference(lin_p: FloatArray, idx: np.ndarray, scale: float, ng: int
+                              ) -> tuple[FloatArray, FloatArray]:
+    """Bound and pre-tightening of pure-x rows ``(0, β, γ_lim, γ_off)`` at all points (NumPy).
+
+    The generic form of :func:`speed_rows` for any speed-type constraint's ``rows`` (its
+    reference in the tests): ``x̄ = (γ_lim + γ_off) / β``.
+
+    Returns:
+        ``(x_bound (ng,), corr (N, r))``.
+    """
+    b = lin_p[..., 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xb = np.where(b > 0.0, (lin_p[..., 2] + lin_p[..., 3]) / b, np.inf)  # (K, r)
+    xb_g = xb[:ng].min(axis=1) if xb.shape[1] else np.full(ng, np.inf)
+    s = xb[idx]  # (N, c, r)
+    finite = np.all(np.isfinite(s), axis=1)
+    with np.errstate(invalid="ignore"):
+        d2 = s[:, :-2] - 2.0 * s[:, 1:-1] + s[:, 2:]
+        w = np.maximum(np.max(d2, axis=1), 0.0) if d2.shape[1] else np.zeros(finite.shape)
+        corr = np.minimum(scale * w, 0.25 * s.min(axis=1))
+    return xb_g, np.where(finite, corr, 0.0)
 
 
 @numba.njit(cache=True)

@@ -260,6 +260,23 @@ class StageConstraint(ABC):
         """Whether the rows bound x alone (used to find ``x_bound`` for other constraints)."""
         return False
 
+    def speed_rows(self, ps: PathSamples, idx: np.ndarray, scale: float, ng: int
+                   ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """A speed-type constraint's grid rows, bound and pre-tightening (see ``speed_rows``).
+
+        ``ps`` holds all sample points (grid points first), ``idx (N, c)`` each interval's
+        samples. Returns ``(lin_g (ng, r, 4), x_bound (ng,), corr (N, r))``. This generic form
+        evaluates :meth:`rows` at every point
+        (:func:`armtraj.timing._topp_kernels.speed_curvature_reference`); the built-in speed
+        limits override it with the compiled kernel, which forms nothing of size ``K``.
+        """
+        from armtraj.timing._topp_kernels import speed_curvature_reference
+
+        lin = self.rows(ps, RowContext(np.empty(0), np.full(ps.s.size, np.inf),
+                                       np.zeros(ps.s.size, dtype=bool))).lin
+        xb_g, corr = speed_curvature_reference(lin, idx, scale, ng)
+        return np.ascontiguousarray(lin[:ng]), xb_g, corr
+
 
 class _JointLimit(StageConstraint):
     kind = ""
@@ -302,6 +319,14 @@ class JointVelocityConstraint(_JointLimit):
         lin = velocity_rows(np.ascontiguousarray(ps.dq), self.joints, self.hi, self.lo)
         g = np.arange(self.joints.size, dtype=np.int64)
         return StageRows(lin, g, np.zeros((lin.shape[0], 0, 4)), np.zeros(0, np.int64))
+
+    def speed_rows(self, ps: PathSamples, idx: np.ndarray, scale: float, ng: int
+                   ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Compiled (:func:`armtraj.timing._topp_kernels.speed_rows`)."""
+        from armtraj.timing import _topp_kernels as K
+
+        return K.speed_rows(K.SPEED_JOINT, np.ascontiguousarray(ps.dq), self.joints, self.hi,
+                            self.lo, idx, scale, ng)
 
     def rows_reference(self, ps: PathSamples, ctx: RowContext) -> StageRows:
         """:meth:`rows` in NumPy (the reference the tests compare the kernel against)."""
@@ -482,6 +507,15 @@ class ToolSpeedConstraint(StageConstraint):
     def _d1(self, ps: PathSamples) -> FloatArray:
         t = ps.tool
         return t[2] if self.angular else t[0]
+
+    def speed_rows(self, ps: PathSamples, idx: np.ndarray, scale: float, ng: int
+                   ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Compiled (:func:`armtraj.timing._topp_kernels.speed_rows`)."""
+        from armtraj.timing import _topp_kernels as K
+
+        lim = np.array([self.limit])
+        return K.speed_rows(K.SPEED_TOOL, np.ascontiguousarray(self._d1(ps)), _NO_GROUP, lim,
+                            lim, idx, scale, ng)
 
     def rows(self, ps: PathSamples, ctx: RowContext) -> StageRows:
         """One row ``0 u + ‖p'‖² x <= V²``."""

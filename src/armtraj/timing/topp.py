@@ -345,22 +345,17 @@ class _Setup:
         x_bound = np.full(ng, np.inf)
         ctx = RowContext(np.empty(0), x_bound, at_rest)
         scale = 0.125 * (self.m - 1) ** 2
-        vctx: RowContext | None = None  # the (unused) context of the speed-bound rows
         for c, off in zip(self.constraints, self.offsets[:-1], strict=False):
             if isinstance(c, JointTorqueConstraint):
                 xb = np.where(np.isfinite(x_bound), x_bound * (1.0 - TOPP_LIMIT_MARGIN), np.inf)
                 ctx = RowContext(np.asarray(x_lin_of(grid), dtype=float), xb, at_rest, viscous)
                 self.has_viscous = bool(np.any(ps.torque[3][:ng][:, c.joints] != 0.0))
             if c.velocity_type:
-                if vctx is None:
-                    vctx = RowContext(np.empty(0), np.full(pts.size, np.inf),
-                                      np.zeros(pts.size, dtype=bool))
-                ra = c.rows(ps, vctx)
-                lin_a = np.ascontiguousarray(ra.lin)
-                xb_g, cr = K.speed_curvature(lin_a, idx, scale, ng)
+                lin_gc, xb_g, cr = c.speed_rows(ps, idx, scale, ng)
                 x_bound = np.minimum(x_bound, xb_g)
                 corrs.append(cr)
-                r = StageRows(lin_a[:ng], ra.lin_group, ra.ell[:ng], ra.ell_group)
+                r = StageRows(lin_gc, np.arange(lin_gc.shape[1], dtype=np.int64),
+                              np.zeros((ng, 0, 4)), np.zeros(0, np.int64))
             else:
                 r = c.rows(psg, ctx)
                 corrs.append(np.zeros((n, r.lin.shape[1])))
@@ -368,9 +363,11 @@ class _Setup:
             lgs.append(r.lin_group + off)
             ells.append(r.ell)
             egs.append(r.ell_group + off)
+            del r
         lin_g = np.concatenate(lins, axis=1) if lins else np.zeros((ng, 0, 4))
         ell_g = np.concatenate(ells, axis=1) if ells else np.zeros((ng, 0, 4))
         corr = np.concatenate(corrs, axis=1) if corrs else np.zeros((n, 0))
+        lins, ells, corrs = [], [], []  # free the pieces before the stage rows form
         lg = np.concatenate(lgs) if lgs else np.zeros(0, np.int64)
         eg = np.concatenate(egs) if egs else np.zeros(0, np.int64)
         if drop_group >= 0:
