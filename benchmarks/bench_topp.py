@@ -12,6 +12,9 @@ Problems:
 
 Reported: solve time at N = 1000 (ours includes evaluating the path on the grid, the dense check
 and its refinements; toppra's includes its constraint evaluation and ``compute_trajectory``),
+the median of repeated calls after three untimed warm-up calls (steady state, as ``timeit``;
+also with our calls alternated with toppra's, where each starts with caches the other has
+filled), our minor page faults per solve,
 duration at N = 1000 against the converged optimum (ours on 20,000 points), the largest
 limit excess of each output on a dense check at 1 ms and 0.1 ms, and our solve times for
 N = 100 ... 100,000 (linear growth).
@@ -137,15 +140,47 @@ def _excess(robot, lim, q, qd, qdd):
     return worst - 1.0
 
 
-def timed(fn, reps):
-    fn()  # warm (Numba compile, caches)
-    ts = []
+def timed(fn, reps, warm=3):
+    """Median wall time of ``reps`` calls after ``warm`` untimed ones (compilation, caches and
+    the allocator's first growth excluded: the steady state of a process that plans often)."""
     out = None
+    for _ in range(warm):
+        out = fn()
+    ts = []
     for _ in range(reps):
         t0 = time.perf_counter()
         out = fn()
         ts.append(time.perf_counter() - t0)
     return statistics.median(ts), out
+
+
+def timed_pair(fa, fb, reps, warm=3):
+    """:func:`timed` of two functions in alternation (same machine load for both)."""
+    for _ in range(warm):
+        fa()
+        fb()
+    ta, tb = [], []
+    oa = ob = None
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        oa = fa()
+        t1 = time.perf_counter()
+        ob = fb()
+        t2 = time.perf_counter()
+        ta.append(t1 - t0)
+        tb.append(t2 - t1)
+    return statistics.median(ta), oa, statistics.median(tb), ob
+
+
+def minor_faults_per_call(fn, reps=20):
+    """Minor page faults per call of ``fn`` (fresh memory the allocator had to map)."""
+    import resource
+
+    fn()
+    f0 = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    for _ in range(reps):
+        fn()
+    return (resource.getrusage(resource.RUSAGE_SELF).ru_minflt - f0) / reps
 
 
 def phase_breakdown(robot, path, lim, n, reps):
@@ -210,8 +245,16 @@ def bench_problem(name, robot, path, tpath, lim, reps):
     """The table of one problem, as markdown lines."""
     lines = []
     n = 1000
-    t_ours, res = timed(lambda: solve_time_optimal(robot, path, lim, grid_points=n), reps)
-    t_tp, jnt = timed(lambda: toppra_solve(tpath, lim, n), reps)
+    def ours():
+        return solve_time_optimal(robot, path, lim, grid_points=n)
+
+    def theirs():
+        return toppra_solve(tpath, lim, n)
+
+    t_ours, res = timed(ours, reps)
+    t_tp, jnt = timed(theirs, reps)
+    t_ours_alt, _, t_tp_alt, _ = timed_pair(ours, theirs, reps)
+    faults = minor_faults_per_call(ours)
     conv = solve_time_optimal(robot, path, lim, grid_points=20000).duration
     conv_tp = toppra_solve(tpath, lim, 20000).duration
     active = sorted(set(res.active))
@@ -222,6 +265,9 @@ def bench_problem(name, robot, path, tpath, lim, reps):
     lines.append(f"| solve time (median of {reps}) | {t_ours * 1e3:.2f} ms | "
                  f"{t_tp * 1e3:.2f} ms |")
     lines.append(f"| speed ratio toppra / ours | {t_tp / t_ours:.2f}x | |")
+    lines.append(f"| solve time, calls alternated with toppra's (cold caches) | "
+                 f"{t_ours_alt * 1e3:.2f} ms ({t_tp_alt / t_ours_alt:.2f}x) | "
+                 f"{t_tp_alt * 1e3:.2f} ms |")
     lines.append(f"| duration | {res.duration:.6f} s | {jnt.duration:.6f} s |")
     lines.append(f"| vs converged (ours, 20,000 points: {conv:.6f} s) | "
                  f"{(res.duration / conv - 1) * 100:+.4f} % | "
@@ -234,6 +280,7 @@ def bench_problem(name, robot, path, tpath, lim, reps):
                      f"{e_o:+.2e} | {e_t:+.2e} |")
     lines.append(f"| grid after refinement | {res.grid.size} points, "
                  f"{res.iterations} solves | {n} points |")
+    lines.append(f"| minor page faults per solve | {faults:.0f} | |")
     lines.append("")
     lines += phase_breakdown(robot, path, lim, n, max(reps, 20))
     lines.append("")
@@ -241,9 +288,10 @@ def bench_problem(name, robot, path, tpath, lim, reps):
     lines.append("| --- | --- | --- | --- | --- |")
     for nn in (100, 1000, 10000, 100000):
         r_ = max(1, reps // (1 + nn // 10000))
-        t_o, _ = timed(lambda nn=nn: solve_time_optimal(robot, path, lim, grid_points=nn), r_)
+        t_o, _ = timed(lambda nn=nn: solve_time_optimal(robot, path, lim, grid_points=nn), r_,
+                       warm=1)
         if nn <= 10000:
-            t_t, _ = timed(lambda nn=nn: toppra_solve(tpath, lim, nn), r_)
+            t_t, _ = timed(lambda nn=nn: toppra_solve(tpath, lim, nn), r_, warm=1)
             tt, ratio = f"{t_t * 1e3:.1f} ms", f"{t_t / t_o:.2f}x"
         else:
             tt, ratio = "-", "-"

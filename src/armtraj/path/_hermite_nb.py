@@ -2,9 +2,12 @@
 
 The sample-by-sample twin of :func:`armtraj.path.ik_path._hermite_eval` (its NumPy reference,
 which ``tests/test_topp_speed_paths.py`` compares against): the same segment lookup
-(``searchsorted(side="right") - 1`` clipped to the segments), the same normalised coordinate
-``u = (s - s_i) / h`` and the same Horner recursion over the six coefficients, operation for
-operation, so that the results agree to rounding (in practice bit for bit).
+(``searchsorted(side="right") - 1`` clipped to the segments; the previous point's segment is
+tried first, so ordered points cost no search), the same normalised coordinate
+``u = (s - s_i) / h`` and the same polynomial, summed from the powers of ``u`` (shared by the
+joints; shorter dependency chains than the reference's Horner recursion), the derivatives
+scaled by ``1/h`` and ``1/h²`` computed once per point: the results agree with the reference
+to rounding.
 """
 
 from __future__ import annotations
@@ -36,37 +39,41 @@ def hermite_eval_kernel(
     n_seg = coef.shape[0]
     dof = coef.shape[2]
     n_k = s_knots.size
+    i = 0
     for m in range(s.size):
         sm = s[m]
-        # searchsorted(s_knots, sm, side="right") - 1, clipped to [0, n_seg - 1]
-        lo = 0
-        hi = n_k
-        while lo < hi:
-            mid = (lo + hi) >> 1
-            if s_knots[mid] <= sm:
-                lo = mid + 1
-            else:
-                hi = mid
-        i = lo - 1
-        if i < 0:
-            i = 0
-        elif i > n_seg - 1:
-            i = n_seg - 1
+        # searchsorted(s_knots, sm, side="right") - 1, clipped to [0, n_seg - 1]: the segment
+        # of the previous point when it still holds (ordered input walks), else bisection
+        if not ((i == 0 or s_knots[i] <= sm) and (i == n_seg - 1 or sm < s_knots[i + 1])):
+            lo = 0
+            hi = n_k
+            while lo < hi:
+                mid = (lo + hi) >> 1
+                if s_knots[mid] <= sm:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            i = lo - 1
+            if i < 0:
+                i = 0
+            elif i > n_seg - 1:
+                i = n_seg - 1
         h = s_knots[i + 1] - s_knots[i]
-        u = (sm - s_knots[i]) / (s_knots[i + 1] - s_knots[i])
-        hh = h * h
+        u = (sm - s_knots[i]) / h
+        ih = 1.0 / h
+        ihh = ih * ih
+        u2 = u * u
+        u3 = u2 * u
+        u4 = u2 * u2
+        u5 = u4 * u
         for j in range(dof):
-            a = 0.0
-            b = 0.0
-            c = 0.0
-            for k in range(5, -1, -1):  # Horner, as in the reference
-                c = c * u + 2.0 * b
-                b = b * u + a
-                a = a * u + coef[i, k, j]
-            q[m, j] = a
-            d1[m, j] = b / h
-            d2[m, j] = c / hh
-
+            c0, c1, c2 = coef[i, 0, j], coef[i, 1, j], coef[i, 2, j]
+            c3, c4, c5 = coef[i, 3, j], coef[i, 4, j], coef[i, 5, j]
+            # powers of u shared by the joints: short dependency chains (not Horner's)
+            q[m, j] = (c0 + c1 * u) + (c2 * u2 + c3 * u3) + (c4 * u4 + c5 * u5)
+            d1[m, j] = ((c1 + 2.0 * c2 * u) + (3.0 * c3 * u2 + 4.0 * c4 * u3)
+                        + 5.0 * c5 * u4) * ih
+            d2[m, j] = ((2.0 * c2 + 6.0 * c3 * u) + (12.0 * c4 * u2 + 20.0 * c5 * u3)) * ihh
 
 def hermite_eval(
     s_knots: FloatArray, coef: FloatArray, s: FloatArray

@@ -115,12 +115,14 @@ def _normalise(lin: FloatArray, ell: FloatArray, up: FloatArray, low: FloatArray
     for r in range(lin.shape[0]):
         a = lin[r, 0]
         if a > 0.0:
-            up[nu, 0] = lin[r, 1] / a
-            up[nu, 1] = lin[r, 2] / a
+            ia = 1.0 / a
+            up[nu, 0] = lin[r, 1] * ia
+            up[nu, 1] = lin[r, 2] * ia
             nu += 1
         elif a < 0.0:
-            low[nl, 0] = lin[r, 1] / a
-            low[nl, 1] = lin[r, 2] / a
+            ia = 1.0 / a
+            low[nl, 0] = lin[r, 1] * ia
+            low[nl, 1] = lin[r, 2] * ia
             nl += 1
     for r in range(ell.shape[0]):
         pp, pq, qq, a2 = ell[r, 0], ell[r, 1], ell[r, 2], ell[r, 3]
@@ -151,19 +153,22 @@ def _ubounds(
     low = np.empty((R, 2))
     en = np.empty((ell.shape[0], 7))
     nu, nl = _normalise(lin, ell, up, low, en)
-    return _ubounds_n(up, nu, low, nl, en, x, lo_n, hi_n, td)
+    return _ubounds_n(up, nu, low, nl, en, x, lo_n, hi_n, 1.0 / td)
 
 
 @numba.njit(cache=True)
 def _ubounds_n(
     up: FloatArray, nu: int, low: FloatArray, nl: int, ell: FloatArray, x: float, lo_n: float,
-    hi_n: float, td: float,
+    hi_n: float, itd: float,
 ) -> tuple[float, float, float, float]:
-    """:func:`_ubounds` from the rows prepared by :func:`_normalise` (``ell`` is its ``en``)."""
-    U = (hi_n - x) / td
-    dU = -1.0 / td
-    L = (lo_n - x) / td
-    dL = -1.0 / td
+    """:func:`_ubounds` from the rows prepared by :func:`_normalise` (``ell`` is its ``en``).
+
+    ``itd = 1 / (2 Δ)``.
+    """
+    U = (hi_n - x) * itd
+    dU = -itd
+    L = (lo_n - x) * itd
+    dL = -itd
     for r in range(nu):
         v = up[r, 1] - up[r, 0] * x
         if v < U:
@@ -227,7 +232,7 @@ def _bracket(
     ell: FloatArray,
     lo_n: float,
     hi_n: float,
-    td: float,
+    itd: float,
     a: float,
     b: float,
     upper: bool,
@@ -240,14 +245,14 @@ def _bracket(
             break
         m1 = lo + (hi - lo) / 3.0
         m2 = hi - (hi - lo) / 3.0
-        U1, _, L1, _ = _ubounds_n(up, nu, low, nl, ell, m1, lo_n, hi_n, td)
-        U2, _, L2, _ = _ubounds_n(up, nu, low, nl, ell, m2, lo_n, hi_n, td)
+        U1, _, L1, _ = _ubounds_n(up, nu, low, nl, ell, m1, lo_n, hi_n, itd)
+        U2, _, L2, _ = _ubounds_n(up, nu, low, nl, ell, m2, lo_n, hi_n, itd)
         if U1 - L1 < U2 - L2:
             lo = m1
         else:
             hi = m2
     xm = 0.5 * (lo + hi)
-    U, _, L, _ = _ubounds_n(up, nu, low, nl, ell, xm, lo_n, hi_n, td)
+    U, _, L, _ = _ubounds_n(up, nu, low, nl, ell, xm, lo_n, hi_n, itd)
     g, tol = _gap(U, L)
     if g < -tol:
         return xm, False
@@ -257,7 +262,7 @@ def _bracket(
         mid = 0.5 * (f + e)
         if mid == f or mid == e:
             break
-        U, _, L, _ = _ubounds_n(up, nu, low, nl, ell, mid, lo_n, hi_n, td)
+        U, _, L, _ = _ubounds_n(up, nu, low, nl, ell, mid, lo_n, hi_n, itd)
         g, tol = _gap(U, L)
         if g >= -tol:
             f = mid
@@ -275,7 +280,7 @@ def _stage_end(
     ell: FloatArray,
     lo_n: float,
     hi_n: float,
-    td: float,
+    itd: float,
     xlo: float,
     xhi: float,
     upper: bool,
@@ -283,7 +288,7 @@ def _stage_end(
     """The largest (``upper``) or smallest feasible x of one stage within ``[xlo, xhi]``."""
     x = xhi if upper else xlo
     for _ in range(100):
-        U, dU, L, dL = _ubounds_n(up, nu, low, nl, ell, x, lo_n, hi_n, td)
+        U, dU, L, dL = _ubounds_n(up, nu, low, nl, ell, x, lo_n, hi_n, itd)
         g, tol = _gap(U, L)
         if g >= 0.0:
             return x, True
@@ -293,7 +298,7 @@ def _stage_end(
             if math.isfinite(slope) and slope != 0.0:
                 xt = x - 2.0 * g / slope
                 if xlo <= xt <= xhi:
-                    U2, _, L2, _ = _ubounds_n(up, nu, low, nl, ell, xt, lo_n, hi_n, td)
+                    U2, _, L2, _ = _ubounds_n(up, nu, low, nl, ell, xt, lo_n, hi_n, itd)
                     if U2 - L2 >= 0.0:
                         return xt, True
             return x, True
@@ -309,7 +314,7 @@ def _stage_end(
                     return x, False
                 xn = xlo
             if not xn < x:
-                return _bracket(up, nu, low, nl, ell, lo_n, hi_n, td, xlo, x, True)
+                return _bracket(up, nu, low, nl, ell, lo_n, hi_n, itd, xlo, x, True)
         else:
             if slope <= 0.0 and math.isfinite(slope):
                 return x, False
@@ -322,9 +327,9 @@ def _stage_end(
                     return x, False
                 xn = xhi
             if not xn > x:
-                return _bracket(up, nu, low, nl, ell, lo_n, hi_n, td, x, xhi, False)
+                return _bracket(up, nu, low, nl, ell, lo_n, hi_n, itd, x, xhi, False)
         x = xn
-    return _bracket(up, nu, low, nl, ell, lo_n, hi_n, td, xlo, xhi, upper)
+    return _bracket(up, nu, low, nl, ell, lo_n, hi_n, itd, xlo, xhi, upper)
 
 
 @numba.njit(cache=True)
@@ -373,10 +378,11 @@ def _backward_from(lin: FloatArray, ell: FloatArray, delta: FloatArray, lo: Floa
         if xhi > 1e300:
             xhi = 1e300
         nu, nl = _normalise(lin[i], ell[i], up, low, en)
-        a, oka = _stage_end(up, nu, low, nl, en, lo[i + 1], hi[i + 1], td, xlo, xhi, False)
+        itd = 1.0 / td
+        a, oka = _stage_end(up, nu, low, nl, en, lo[i + 1], hi[i + 1], itd, xlo, xhi, False)
         if not oka:
             return STATUS_EMPTY, i
-        b, okb = _stage_end(up, nu, low, nl, en, lo[i + 1], hi[i + 1], td, a, xhi, True)
+        b, okb = _stage_end(up, nu, low, nl, en, lo[i + 1], hi[i + 1], itd, a, xhi, True)
         if not okb:
             return STATUS_EMPTY, i
         same = lo[i] == a and hi[i] == b
@@ -448,7 +454,8 @@ def reach_forward(
             xn = x_end
         else:
             nu, nl = _normalise(lin[i], ell[i], up, low, en)
-            U, _, L, _ = _ubounds_n(up, nu, low, nl, en, x[i], lo[i + 1], hi[i + 1], td)
+            U, _, L, _ = _ubounds_n(up, nu, low, nl, en, x[i], lo[i + 1], hi[i + 1],
+                                    1.0 / td)
             xn = x[i] + td * U
             if xn > hi[i + 1]:
                 xn = hi[i + 1]
@@ -900,14 +907,14 @@ def _between_one(r: FloatArray, i: int, worst: FloatArray, rmax: FloatArray,
                 where[i] = at
 
 
-@numba.njit(cache=True)
-def _side(v: float, hi: float, lo: float) -> float:
-    """``max(v / hi, v / lo)`` for ``hi > 0 > lo``, as ``constraints._side_ratio``.
+@numba.njit(cache=True, inline="always")
+def _side(v: float, ihi: float, ilo: float) -> float:
+    """``max(v / hi, v / lo)`` for ``hi > 0 > lo`` from ``ihi = 1/hi``, ``ilo = 1/lo``.
 
-    With ``v >= 0`` the first quotient is ``>= 0 >=`` the second, else the other way round,
-    so one division suffices.
+    As ``constraints._side_ratio`` to rounding: with ``v >= 0`` the first quotient is ``>= 0
+    >=`` the second, else the other way round, so one product suffices.
     """
-    return v / hi if v >= 0.0 else v / lo
+    return v * ihi if v >= 0.0 else v * ilo
 
 
 @numba.njit(cache=True)
@@ -925,7 +932,8 @@ def dense_check_simple(
     Fuses ``topp._ratios_layout`` (the quantity-over-limit ratios of every sample of every
     interval, from the interval's own state) with :func:`between_bound`, without forming the
     ``(N c, G)`` array; the ratios are those of the constraints' ``ratio`` methods
-    (``armtraj.timing.constraints``), operation for operation.
+    (``armtraj.timing.constraints``), with each division by a bound replaced by a product with
+    its reciprocal (equal to rounding).
 
     Args:
         rows: ``(n,)`` intervals to check.
@@ -966,6 +974,10 @@ def dense_check_simple(
     ends = np.empty(n)
     r = np.empty((c, G))
     cap = np.empty(G)
+    # reciprocals of the bounds (1/inf = 0: an unset side contributes 0, as v/inf does)
+    jv_ihi, jv_ilo = 1.0 / jv_hi, 1.0 / jv_lo
+    ja_ihi, ja_ilo = 1.0 / ja_hi, 1.0 / ja_lo
+    tool_ilim = 1.0 / tool_lim
     for m in range(n):
         i = rows[m]
         ui = u[i]
@@ -980,11 +992,11 @@ def dense_check_simple(
             p = idx[i, k]
             o = offsets[0]
             for j in range(jv.size):
-                r[k, o + j] = _side(dq[p, jv[j]] * sq, jv_hi[j], jv_lo[j])
+                r[k, o + j] = _side(dq[p, jv[j]] * sq, jv_ihi[j], jv_ilo[j])
             o = offsets[1]
             for j in range(ja.size):
                 jj = ja[j]
-                r[k, o + j] = _side(dq[p, jj] * ui + ddq[p, jj] * xk, ja_hi[j], ja_lo[j])
+                r[k, o + j] = _side(dq[p, jj] * ui + ddq[p, jj] * xk, ja_ihi[j], ja_ilo[j])
             for t in range(tool_kind.size):
                 kind = tool_kind[t]
                 d1 = w1 if kind % 2 else p1
@@ -999,7 +1011,7 @@ def dense_check_simple(
                         a_e = d1[p, e] * ui + d2[p, e] * xk
                         acc2 += a_e * a_e
                     val = math.sqrt(acc2)
-                r[k, offsets[2 + t]] = val / tool_lim[t]
+                r[k, offsets[2 + t]] = val * tool_ilim[t]
         _between_one(r, m, worst, rmax, where, cap)
         e0 = -_INF
         e1 = -_INF
