@@ -159,14 +159,26 @@ def test_incremental_backward_equals_full():
     lin, ell = K.stage_rows(lin_g, ell_g, corr, delta, kappa, 1e9)
     lo, hi, st, _ = K.reach_backward(lin, ell, delta, 0.0)
     assert st == K.STATUS_OK
+    # the grid-row form of the pass gives the same sets, bit for bit
+    lo_g, hi_g, st_g, _ = K.reach_backward_grid(lin_g, ell_g, corr, kappa, 1e9, delta, 0.0)
+    assert st_g == K.STATUS_OK
+    np.testing.assert_array_equal(lo_g, lo)
+    np.testing.assert_array_equal(hi_g, hi)
     changed = np.array([12, 13, 14, 27], dtype=np.int64)
     kappa[changed] = 0.97
-    K.restage(lin, ell, lin_g, ell_g, corr, delta, kappa, 1e9, changed)
-    full_lin, _ = K.stage_rows(lin_g, ell_g, corr, delta, kappa, 1e9)
-    np.testing.assert_array_equal(lin, full_lin)
+    lin, ell = K.stage_rows(lin_g, ell_g, corr, delta, kappa, 1e9)
     lo_f, hi_f, st_f, _ = K.reach_backward(lin, ell, delta, 0.0)
     lo_u, hi_u, st_u, _ = K.reach_backward_update(lin, ell, delta, lo, hi, 12, 27)
-    assert st_f == st_u == K.STATUS_OK
-    np.testing.assert_array_equal(lo_u, lo_f)
-    np.testing.assert_array_equal(hi_u, hi_f)
+    lo_v, hi_v, st_v, _ = K.reach_backward_update_grid(lin_g, ell_g, corr, kappa, 1e9, delta,
+                                                       lo, hi, 12, 27)
+    assert st_f == st_u == st_v == K.STATUS_OK
+    for got in ((lo_u, hi_u), (lo_v, hi_v)):
+        np.testing.assert_array_equal(got[0], lo_f)
+        np.testing.assert_array_equal(got[1], hi_f)
     assert np.any(hi_f != hi)  # the change did propagate
+    x, u, st = K.reach_forward(lin, ell, delta, lo_f, hi_f, 0.0, 0.0)
+    xg, ug, stg = K.reach_forward_grid(lin_g, ell_g, corr, kappa, 1e9, delta, lo_f, hi_f, 0.0,
+                                       0.0)
+    assert st == stg == K.STATUS_OK
+    np.testing.assert_array_equal(xg, x)
+    np.testing.assert_array_equal(ug, u)

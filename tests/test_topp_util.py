@@ -95,3 +95,4 @@ def random_limits(rng, dof, *, robot=None, tool=False, torque=False, asym=True):
                         [120, 200, 100, 20, 20, 20][:dof])
         kw["joint_torque"] = base * rng.uniform(0.6, 1.0, dof)
     return Limits(dof=dof, **kw)
+

@@ -81,9 +81,7 @@ def hermite_eval(
     """``(q, q', q'')``, each ``(N, dof)``, at ``s`` ``(N,)`` (see :func:`hermite_eval_kernel`)."""
     sa = np.ascontiguousarray(s, dtype=float)
     n, dof = sa.size, coef.shape[2]
-    q = np.empty((n, dof))
-    d1 = np.empty((n, dof))
-    d2 = np.empty((n, dof))
+    q, d1, d2 = np.empty((3, n, dof))  # one block
     hermite_eval_kernel(np.ascontiguousarray(s_knots, dtype=float),
                         np.ascontiguousarray(coef, dtype=float), sa, q, d1, d2)
     return q, d1, d2

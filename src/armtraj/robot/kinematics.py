@@ -324,11 +324,22 @@ def tool_path_derivatives(
     lead = qa.shape[:-1]
     dof = robot.dof
     fq, fqd, fqdd = (np.ascontiguousarray(x.reshape(-1, dof)) for x in (qa, qda, qdda))
-    n_s = fq.shape[0]
+    v, a, w, al = tool_path_derivatives_flat(robot, fq, fqd, fqdd)
+    return tuple(x.reshape(*lead, 3) for x in (v, a, w, al))  # type: ignore[return-value]
+
+
+def tool_path_derivatives_flat(
+    robot: Robot, q: FloatArray, dq: FloatArray, ddq: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """:func:`tool_path_derivatives` of checked, C-contiguous ``(N, dof)`` float arrays.
+
+    For callers that produced the samples themselves (the time-optimal solver's path samples):
+    no validation, broadcasting or copies.
+    """
+    n_s = q.shape[0]
     _, _, _, rev, off = robot._coeffs
-    v, w, a, al = (np.empty((n_s, 3)) for _ in range(4))
-    tool_path_kernel(fq, fqd, fqdd, robot._z_chain, rev, off, v, w, a, al)
-    v, w, a, al = (x.reshape(*lead, 3) for x in (v, w, a, al))
+    v, w, a, al = np.empty((4, n_s, 3))  # one block
+    tool_path_kernel(q, dq, ddq, robot._z_chain, rev, off, v, w, a, al)
     return v, a, w, al
 
 

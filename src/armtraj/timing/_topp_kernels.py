@@ -47,7 +47,10 @@ __all__ = [
     "STATUS_START",
     "reach_backward",
     "reach_backward_reference",
+    "reach_backward_grid",
     "reach_backward_update",
+    "reach_backward_update_grid",
+    "reach_forward_grid",
     "reach_forward",
     "reach_forward_reference",
     "stage_bounds_reference",
@@ -336,7 +339,7 @@ def _stage_end(
 def reach_backward(
     lin: FloatArray, ell: FloatArray, delta: FloatArray, x_end: float
 ) -> tuple[FloatArray, FloatArray, int, int]:
-    """Controllable sets ``K_i = [lo_i, hi_i]`` (eq. 9), compiled.
+    """Controllable sets ``K_i = [lo_i, hi_i]`` (eq. 9), compiled, from stage rows.
 
     Args:
         lin: ``(N, R, 3)`` linear rows ``α u + β x ≤ γ`` of each stage.
@@ -348,36 +351,100 @@ def reach_backward(
         ``(lo, hi, status, stage)``: ``(N + 1,)`` bounds, :data:`STATUS_OK` or
         :data:`STATUS_EMPTY`, and the stage whose set was empty (``-1`` when none).
     """
+    g = _no_grid_rows()
+    return _backward_all(False, lin, ell, g[0], g[1], g[2], g[3], 0.0, delta, x_end)
+
+
+@numba.njit(cache=True)
+def reach_backward_grid(
+    lin_g: FloatArray, ell_g: FloatArray, corr: FloatArray, kappa: FloatArray, x_cap: float,
+    delta: FloatArray, x_end: float,
+) -> tuple[FloatArray, FloatArray, int, int]:
+    """:func:`reach_backward` with each stage's rows formed on the fly from grid-point rows.
+
+    The arguments of :func:`stage_rows` replace ``lin, ell``; the stage rows are the same, value
+    for value, and nothing of size ``N R`` is formed.
+    """
+    e = _no_stage_rows()
+    return _backward_all(True, e[0], e[1], lin_g, ell_g, corr, kappa, x_cap, delta, x_end)
+
+
+@numba.njit(cache=True)
+def _backward_all(from_grid: bool, lin: FloatArray, ell: FloatArray, lin_g: FloatArray,
+                  ell_g: FloatArray, corr: FloatArray, kappa: FloatArray, x_cap: float,
+                  delta: FloatArray, x_end: float) -> tuple[FloatArray, FloatArray, int, int]:
+    """Every controllable set from ``K_N = {x_end}`` (see :func:`_backward_from`)."""
     n = delta.shape[0]
     lo = np.zeros(n + 1)
     hi = np.zeros(n + 1)
     lo[n] = x_end
     hi[n] = x_end
-    status, stage = _backward_from(lin, ell, delta, lo, hi, n - 1, -1)
+    status, stage = _backward_from(from_grid, lin, ell, lin_g, ell_g, corr, kappa, x_cap, delta,
+                                   lo, hi, n - 1, -1)
     return lo, hi, status, stage
 
 
 @numba.njit(cache=True)
-def _backward_from(lin: FloatArray, ell: FloatArray, delta: FloatArray, lo: FloatArray,
-                   hi: FloatArray, start: int, stop_below: int) -> tuple[int, int]:
+def _no_grid_rows() -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Empty grid-row arguments (the stage-row form of the passes)."""
+    return np.zeros((0, 0, 4)), np.zeros((0, 0, 4)), np.zeros((0, 0)), np.zeros(0)
+
+
+@numba.njit(cache=True)
+def _no_stage_rows() -> tuple[FloatArray, FloatArray]:
+    """Empty stage-row arguments (the grid-row form of the passes)."""
+    return np.zeros((0, 0, 3)), np.zeros((0, 0, 4))
+
+
+@numba.njit(cache=True, inline="always")
+def _stage_of(from_grid: bool, lin: FloatArray, ell: FloatArray, lin_g: FloatArray,
+              ell_g: FloatArray, corr: FloatArray, kappa: FloatArray, x_cap: float,
+              delta: FloatArray, i: int, lin_s: FloatArray, ell_s: FloatArray
+              ) -> tuple[FloatArray, FloatArray]:
+    """Stage ``i``'s rows: formed into the scratch ``lin_s, ell_s``, or the stored ones."""
+    if from_grid:
+        _stage_one(lin_s, ell_s, lin_g, ell_g, corr, delta, kappa, x_cap, i)
+        return lin_s, ell_s
+    return lin[i], ell[i]
+
+
+@numba.njit(cache=True)
+def _stage_shapes(from_grid: bool, lin: FloatArray, ell: FloatArray, lin_g: FloatArray,
+                  ell_g: FloatArray) -> tuple[int, int]:
+    """Rows per stage ``(R, E)`` of either form."""
+    if from_grid:
+        return 2 * lin_g.shape[1] + 1, 2 * ell_g.shape[1]
+    return lin.shape[1], ell.shape[1]
+
+
+@numba.njit(cache=True)
+def _backward_from(from_grid: bool, lin: FloatArray, ell: FloatArray, lin_g: FloatArray,
+                   ell_g: FloatArray, corr: FloatArray, kappa: FloatArray, x_cap: float,
+                   delta: FloatArray, lo: FloatArray, hi: FloatArray, start: int,
+                   stop_below: int) -> tuple[int, int]:
     """Recompute ``K_i`` for ``i = start ... 0`` in place (``K_{start+1}`` given).
 
-    Below stage ``stop_below`` (whose rows and successor set are unchanged) the pass stops as
-    soon as a set comes out equal to the one already stored: every earlier set is then
-    unchanged too. ``stop_below = -1`` recomputes all.
+    Stage rows come from ``lin, ell`` or, with ``from_grid``, are formed from the grid rows
+    (:func:`_stage_one`). Below stage ``stop_below`` (whose rows and successor set are
+    unchanged) the pass stops as soon as a set comes out equal to the one already stored: every
+    earlier set is then unchanged too. ``stop_below = -1`` recomputes all.
     """
-    R = lin.shape[1]
+    R, E = _stage_shapes(from_grid, lin, ell, lin_g, ell_g)
+    lin_s = np.empty((R, 3))
+    ell_s = np.empty((E, 4))
     up = np.empty((R, 2))
     low = np.empty((R, 2))
-    en = np.empty((ell.shape[1], 7))
+    en = np.empty((E, 7))
     for i in range(start, -1, -1):
+        li, ei = _stage_of(from_grid, lin, ell, lin_g, ell_g, corr, kappa, x_cap, delta, i,
+                           lin_s, ell_s)
         td = 2.0 * delta[i]
-        xlo, xhi, ok = _domain(lin[i], ell[i])
+        xlo, xhi, ok = _domain(li, ei)
         if not ok or xlo > xhi:
             return STATUS_EMPTY, i
         if xhi > 1e300:
             xhi = 1e300
-        nu, nl = _normalise(lin[i], ell[i], up, low, en)
+        nu, nl = _normalise(li, ei, up, low, en)
         itd = 1.0 / td
         a, oka = _stage_end(up, nu, low, nl, en, lo[i + 1], hi[i + 1], itd, xlo, xhi, False)
         if not oka:
@@ -408,7 +475,23 @@ def reach_backward_update(
     """
     lo2 = lo.copy()
     hi2 = hi.copy()
-    status, stage = _backward_from(lin, ell, delta, lo2, hi2, last, first)
+    g = _no_grid_rows()
+    status, stage = _backward_from(False, lin, ell, g[0], g[1], g[2], g[3], 0.0, delta, lo2,
+                                   hi2, last, first)
+    return lo2, hi2, status, stage
+
+
+@numba.njit(cache=True)
+def reach_backward_update_grid(
+    lin_g: FloatArray, ell_g: FloatArray, corr: FloatArray, kappa: FloatArray, x_cap: float,
+    delta: FloatArray, lo: FloatArray, hi: FloatArray, first: int, last: int,
+) -> tuple[FloatArray, FloatArray, int, int]:
+    """:func:`reach_backward_update` from grid-point rows (see :func:`reach_backward_grid`)."""
+    lo2 = lo.copy()
+    hi2 = hi.copy()
+    e = _no_stage_rows()
+    status, stage = _backward_from(True, e[0], e[1], lin_g, ell_g, corr, kappa, x_cap, delta,
+                                   lo2, hi2, last, first)
     return lo2, hi2, status, stage
 
 
@@ -437,6 +520,27 @@ def reach_forward(
         ``(x, u, status)``: ``(N + 1,)`` states, ``(N,)`` controls, :data:`STATUS_OK` or
         :data:`STATUS_START` when ``x_start`` is not in ``K_0``.
     """
+    g = _no_grid_rows()
+    return _forward(False, lin, ell, g[0], g[1], g[2], g[3], 0.0, delta, lo, hi, x_start, x_end)
+
+
+@numba.njit(cache=True)
+def reach_forward_grid(
+    lin_g: FloatArray, ell_g: FloatArray, corr: FloatArray, kappa: FloatArray, x_cap: float,
+    delta: FloatArray, lo: FloatArray, hi: FloatArray, x_start: float, x_end: float,
+) -> tuple[FloatArray, FloatArray, int]:
+    """:func:`reach_forward` from grid-point rows (see :func:`reach_backward_grid`)."""
+    e = _no_stage_rows()
+    return _forward(True, e[0], e[1], lin_g, ell_g, corr, kappa, x_cap, delta, lo, hi, x_start,
+                    x_end)
+
+
+@numba.njit(cache=True)
+def _forward(from_grid: bool, lin: FloatArray, ell: FloatArray, lin_g: FloatArray,
+             ell_g: FloatArray, corr: FloatArray, kappa: FloatArray, x_cap: float,
+             delta: FloatArray, lo: FloatArray, hi: FloatArray, x_start: float, x_end: float,
+             ) -> tuple[FloatArray, FloatArray, int]:
+    """The greedy pass of :func:`reach_forward`, stage rows as in :func:`_backward_from`."""
     n = delta.shape[0]
     x = np.zeros(n + 1)
     u = np.zeros(n)
@@ -444,16 +548,20 @@ def reach_forward(
     if x_start > hi[0] + tol0 or x_start < lo[0] - tol0:
         return x, u, STATUS_START
     x[0] = x_start
-    R = lin.shape[1]
+    R, E = _stage_shapes(from_grid, lin, ell, lin_g, ell_g)
+    lin_s = np.empty((R, 3))
+    ell_s = np.empty((E, 4))
     up = np.empty((R, 2))
     low = np.empty((R, 2))
-    en = np.empty((ell.shape[1], 7))
+    en = np.empty((E, 7))
     for i in range(n):
         td = 2.0 * delta[i]
         if i == n - 1:
             xn = x_end
         else:
-            nu, nl = _normalise(lin[i], ell[i], up, low, en)
+            li, ei = _stage_of(from_grid, lin, ell, lin_g, ell_g, corr, kappa, x_cap, delta, i,
+                               lin_s, ell_s)
+            nu, nl = _normalise(li, ei, up, low, en)
             U, _, L, _ = _ubounds_n(up, nu, low, nl, en, x[i], lo[i + 1], hi[i + 1],
                                     1.0 / td)
             xn = x[i] + td * U
@@ -612,7 +720,125 @@ def reach_forward_reference(
     return x, u, STATUS_OK
 
 
+@numba.njit(cache=True)
+def scaling_times(grid: FloatArray, x: FloatArray
+                  ) -> tuple[FloatArray, FloatArray, FloatArray, int]:
+    """``x`` clipped at 0, ``ṡ = √x`` and the time at each grid point (compiled).
+
+    With ``x`` linear in ``s`` over interval ``i`` (constant ``s̈``) the interval takes
+    ``2 Δ_i / (ṡ_i + ṡ_{i+1})`` (0 for an empty interval); times accumulate from 0.
+
+    Returns:
+        ``(x (N + 1,), sd (N + 1,), t (N + 1,), stall)``: ``stall`` is the first interval of
+        positive length with ``ṡ = 0`` at both ends (it would take forever), else ``-1``.
+    """
+    n1 = grid.size
+    xc = np.empty(n1)
+    sd = np.empty(n1)
+    t = np.empty(n1)
+    for j in range(n1):
+        xc[j] = max(x[j], 0.0)
+        sd[j] = math.sqrt(xc[j])
+    t[0] = 0.0
+    acc = 0.0
+    for i in range(n1 - 1):
+        d = grid[i + 1] - grid[i]
+        ssum = sd[i] + sd[i + 1]
+        if d > 0.0:
+            if ssum <= 0.0:
+                return xc, sd, t, i
+            acc += 2.0 * d / ssum
+        t[i + 1] = acc
+    return xc, sd, t, -1
+
+
 # ----------------------------------------------------------------------------- assembly helpers
+@numba.njit(cache=True)
+def merge_grid(g: FloatArray, knots: FloatArray, frac: FloatArray, grade_start: bool,
+               grade_end: bool) -> FloatArray:
+    """The initial grid: uniform points ``g`` with the knots and the end grading (compiled).
+
+    ``d = g[1]`` is the cell. A knot strictly inside ``(0, s_end)`` within ``1e-3 d`` of its
+    nearest grid point replaces that point (not the first or last one), others are added; the
+    grading adds ``d frac`` at the start and ``s_end - d frac`` at the end. The result is sorted,
+    without repeated values (as ``np.unique``). ``g`` is modified.
+    """
+    n = g.size
+    s_end = g[n - 1]
+    d = g[1]
+    nk = knots.size
+    move = np.zeros(nk, dtype=np.bool_)
+    at = np.zeros(nk, dtype=np.int64)
+    inside = np.zeros(nk, dtype=np.bool_)
+    for k in range(nk):  # decided against the uniform points before any is moved
+        kv = knots[k]
+        if kv > 0.0 and kv < s_end:
+            inside[k] = True
+            jr = int(np.rint(kv / d))
+            jn = 0 if jr < 0 else (n - 1 if jr > n - 1 else jr)
+            at[k] = jn
+            move[k] = abs(g[jn] - kv) < 1e-3 * d
+    buf = np.empty(n + 2 * frac.size + nk)
+    m = 0
+    for k in range(nk):
+        if inside[k] and move[k]:
+            if 0 < at[k] < n - 1:
+                g[at[k]] = knots[k]
+    for j in range(n):
+        buf[m] = g[j]
+        m += 1
+    if grade_start:
+        for f in frac:
+            buf[m] = d * f
+            m += 1
+    if grade_end:
+        for f in frac:
+            buf[m] = s_end - d * f
+            m += 1
+    for k in range(nk):
+        if inside[k] and not move[k]:
+            buf[m] = knots[k]
+            m += 1
+    if m == n:  # nothing added: the (possibly moved) uniform points, in order
+        return g
+    srt = np.sort(buf[:m])
+    out = np.empty(m)
+    q = 0
+    for j in range(m):
+        if j == 0 or srt[j] != srt[j - 1]:
+            out[q] = srt[j]
+            q += 1
+    return out[:q].copy()
+
+
+@numba.njit(cache=True)
+def point_layout(grid: FloatArray, tau: FloatArray) -> tuple[FloatArray, np.ndarray]:
+    """The solver's sample points and each interval's sample indices (compiled).
+
+    Points: the ``N + 1`` grid points, then for each interval ``i`` its ``c - 2`` interior
+    samples ``s_i + τ_k (s_{i+1} - s_i)``, ``k = 1 ... c - 2``. ``idx[i]`` lists the points of
+    interval ``i`` in order (its first and last are grid points ``i`` and ``i + 1``).
+
+    Returns:
+        ``(points (N + 1 + N (c - 2),), idx (N, c))``.
+    """
+    n = grid.size - 1
+    c = tau.size
+    pts = np.empty(n + 1 + n * (c - 2))
+    idx = np.empty((n, c), dtype=np.int64)
+    pts[: n + 1] = grid
+    p = n + 1
+    for i in range(n):
+        d = grid[i + 1] - grid[i]
+        idx[i, 0] = i
+        for k in range(1, c - 1):
+            pts[p] = grid[i] + tau[k] * d
+            idx[i, k] = p
+            p += 1
+        idx[i, c - 1] = i + 1
+    return pts, idx
+
+
 @numba.njit(cache=True)
 def stage_rows(
     lin_g: FloatArray,
@@ -648,23 +874,15 @@ def stage_rows(
     lin = np.empty((n, 2 * R + 1, 3))
     ell = np.empty((n, 2 * E, 4))
     for i in range(n):
-        _stage_one(lin, ell, lin_g, ell_g, corr, delta, kappa, x_cap, i)
+        _stage_one(lin[i], ell[i], lin_g, ell_g, corr, delta, kappa, x_cap, i)
     return lin, ell
-
-
-@numba.njit(cache=True)
-def restage(lin: FloatArray, ell: FloatArray, lin_g: FloatArray, ell_g: FloatArray,
-            corr: FloatArray, delta: FloatArray, kappa: FloatArray, x_cap: float,
-            stages: np.ndarray) -> None:
-    """Rebuild the rows of the given stages in place (see :func:`stage_rows`)."""
-    for k in range(stages.shape[0]):
-        _stage_one(lin, ell, lin_g, ell_g, corr, delta, kappa, x_cap, stages[k])
 
 
 @numba.njit(cache=True)
 def _stage_one(lin: FloatArray, ell: FloatArray, lin_g: FloatArray, ell_g: FloatArray,
                corr: FloatArray, delta: FloatArray, kappa: FloatArray, x_cap: float,
                i: int) -> None:
+    """Stage ``i``'s rows (see :func:`stage_rows`) into ``lin (2 R + 1, 3)``, ``ell (2 E, 4)``."""
     R = lin_g.shape[1]
     E = ell_g.shape[1]
     kap = kappa[i]
@@ -679,21 +897,21 @@ def _stage_one(lin: FloatArray, ell: FloatArray, lin_g: FloatArray, ell_g: Float
             if gl != 0.0:
                 g += kap * gl
             j = kk * R + r
-            lin[i, j, 0] = a + t2 * b
-            lin[i, j, 1] = b
-            lin[i, j, 2] = g - b * corr[i, r]
+            lin[j, 0] = a + t2 * b
+            lin[j, 1] = b
+            lin[j, 2] = g - b * corr[i, r]
         for r in range(E):
             pp = ell_g[p, r, 0]
             pq = ell_g[p, r, 1]
             qq = ell_g[p, r, 2]
             j = kk * E + r
-            ell[i, j, 0] = pp + 2.0 * t2 * pq + t2 * t2 * qq
-            ell[i, j, 1] = pq + t2 * qq
-            ell[i, j, 2] = qq
-            ell[i, j, 3] = kap * ell_g[p, r, 3]
-    lin[i, 2 * R, 0] = 0.0
-    lin[i, 2 * R, 1] = 1.0
-    lin[i, 2 * R, 2] = x_cap
+            ell[j, 0] = pp + 2.0 * t2 * pq + t2 * t2 * qq
+            ell[j, 1] = pq + t2 * qq
+            ell[j, 2] = qq
+            ell[j, 3] = kap * ell_g[p, r, 3]
+    lin[2 * R, 0] = 0.0
+    lin[2 * R, 1] = 1.0
+    lin[2 * R, 2] = x_cap
 
 
 #: Kinds of :func:`speed_rows`: joint velocity (one row per limited joint), tool speed (one row).

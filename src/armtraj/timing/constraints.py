@@ -79,6 +79,10 @@ class PathSamples:
         self.s = s
         self.robot = robot
         self.q, self.dq, self.ddq = path.evaluate(s)
+        # one sum per array: NaN or inf anywhere makes it non-finite
+        if not math.isfinite(float(self.q.sum() + self.dq.sum() + self.ddq.sum())):
+            raise ArmtrajError(f"time-optimal: the path {path!r} evaluates to non-finite "
+                               "values (q, q' or q'')", field="path")
 
     @classmethod
     def subset(cls, parent: PathSamples, index: np.ndarray) -> PathSamples:
@@ -141,10 +145,12 @@ class PathSamples:
     @cached_property
     def tool(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """``(p', p'', ω', ω'')``, each ``(K, 3)``: tool path derivatives w.r.t. s."""
-        from armtraj.robot.kinematics import tool_path_derivatives
+        from armtraj.robot.kinematics import tool_path_derivatives_flat
 
         robot = self._need_robot("tool")
-        return tool_path_derivatives(robot, self.q, self.dq, self.ddq)
+        # the samples come from the path's own evaluation: (K, dof), finite
+        q, dq, ddq = (np.ascontiguousarray(a, dtype=float) for a in (self.q, self.dq, self.ddq))
+        return tool_path_derivatives_flat(robot, q, dq, ddq)
 
     @cached_property
     def torque(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:

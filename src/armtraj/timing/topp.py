@@ -85,6 +85,8 @@ _LOSS_SHARE = 0.8
 _LOSS_ROUNDS = 2
 #: Geometric grading levels of the end intervals that start or stop at rest.
 _GRADE_LEVELS = 12
+_GRADE_FRACTIONS: FloatArray = np.ldexp(1.0, -np.arange(1, _GRADE_LEVELS + 1))
+_GRADE_FRACTIONS.setflags(write=False)
 #: Intervals shorter than this fraction of the path are never split.
 _MIN_DELTA = 1e-10
 
@@ -112,23 +114,18 @@ class TimeOptimalScaling(TimeScaling):
     """
 
     def __init__(self, grid: FloatArray, x: FloatArray, u: FloatArray) -> None:
-        self.grid = np.asarray(grid, dtype=float)
-        self.x = np.maximum(np.asarray(x, dtype=float), 0.0)
+        self.grid = np.ascontiguousarray(grid, dtype=float)
         self.u = np.asarray(u, dtype=float)
-        self.sd_grid = np.sqrt(self.x)
-        ssum = self.sd_grid[:-1] + self.sd_grid[1:]
-        delta = np.diff(self.grid)
-        if np.any((ssum <= 0.0) & (delta > 0.0)):
-            i = int(np.argmax((ssum <= 0.0) & (delta > 0.0)))
+        # x clipped at 0, ṡ and the time of every grid point (dt = 2 Δ / (ṡ_i + ṡ_{i+1}))
+        self.x, self.sd_grid, self.t_grid, i = K.scaling_times(
+            self.grid, np.ascontiguousarray(x, dtype=float))
+        if i >= 0:
             raise InfeasibleError(
                 f"time-optimal: the path speed is 0 on the whole interval s = [{self.grid[i]:.6g}, "
                 f"{self.grid[i + 1]:.6g}]: the motion cannot pass it",
                 constraint="path_speed",
                 s=float(self.grid[i]),
             )
-        with np.errstate(divide="ignore", invalid="ignore"):
-            dt = np.where(delta > 0.0, 2.0 * delta / ssum, 0.0)
-        self.t_grid = np.concatenate([[0.0], np.cumsum(dt)])
         self.duration = float(self.t_grid[-1])
         self.s_end = float(self.grid[-1])
         for arr in (self.grid, self.x, self.u, self.sd_grid, self.t_grid):
@@ -193,13 +190,16 @@ class TimeOptimalResult:
 # ----------------------------------------------------------------------------- problem assembly
 @dataclass
 class _Problem:
-    """One discretised problem: rows per stage and what is needed to interpret them."""
+    """One discretised problem: the rows at the grid points and what is needed to use them.
+
+    The compiled passes form each stage's rows on the fly from ``lin_g``, ``ell_g``, ``corr``
+    and ``kap`` (:func:`armtraj.timing._topp_kernels.reach_backward_grid`); :attr:`lin` and
+    :attr:`ell` form all of them at once, for the plain-Python reference and the tests.
+    """
 
     grid: FloatArray
     delta: FloatArray
-    lin: FloatArray  # (N, R, 3)
-    ell: FloatArray  # (N, E, 4)
-    lin_group: np.ndarray  # (R,) global group index per stage row (-1: cap)
+    lin_group: np.ndarray  # (2 R + 1,) global group index per stage row (-1: cap)
     ell_group: np.ndarray
     ps: PathSamples  # at all sample points (rows and check)
     idx: np.ndarray  # (N, c) point index of each sample of each interval
@@ -207,33 +207,36 @@ class _Problem:
     lin_g: FloatArray  # (N + 1, R, 4) point rows at the grid points
     ell_g: FloatArray  # (N + 1, E, 4)
     corr: FloatArray  # (N, R) speed-bound pre-tightening
+    kap: FloatArray  # (N,) limit factor per stage, margin included (updated in place)
     x_cap: float
+
+    @property
+    def lin(self) -> FloatArray:
+        """``(N, 2 R + 1, 3)`` linear rows of every stage (:func:`K.stage_rows`)."""
+        return self.stage_rows()[0]
+
+    @property
+    def ell(self) -> FloatArray:
+        """``(N, 2 E, 4)`` ellipse rows of every stage."""
+        return self.stage_rows()[1]
+
+    def stage_rows(self) -> tuple[FloatArray, FloatArray]:
+        """Both, formed now from the current factors."""
+        return K.stage_rows(self.lin_g, self.ell_g, self.corr, self.delta, self.kap, self.x_cap)
 
 
 def _point_layout(grid: FloatArray, c: int) -> tuple[FloatArray, np.ndarray, FloatArray]:
     """Sample points: the grid, then ``c - 2`` interior points per interval.
 
     Interval ``i`` holds ``c`` equally spaced samples at ``τ_k = k / (c - 1)`` (both ends
-    included). Returns ``(points, idx (N, c), tau (c,))``.
+    included), point ``s_i + τ_k (s_{i+1} - s_i)``. Returns ``(points, idx (N, c), tau (c,))``
+    (compiled: :func:`armtraj.timing._topp_kernels.point_layout`).
     """
-    n = grid.size - 1
-    idx, tau = _layout_index(n, c)
-    delta = np.diff(grid)
-    inner = grid[:-1, None] + tau[None, 1:-1] * delta[:, None]
-    pts = np.concatenate([grid, inner.ravel()])
-    return pts, idx, tau
-
-
-def _layout_index(n: int, c: int) -> tuple[np.ndarray, FloatArray]:
-    """``idx (n, c)`` and ``tau (c,)`` of :func:`_point_layout` (read-only)."""
     tau = np.linspace(0.0, 1.0, c)
-    idx = np.empty((n, c), dtype=np.int64)
-    idx[:, 0] = np.arange(n)
-    idx[:, -1] = np.arange(1, n + 1)
-    idx[:, 1:-1] = n + 1 + np.arange(n * (c - 2)).reshape(n, c - 2)
+    pts, idx = K.point_layout(np.ascontiguousarray(grid, dtype=float), tau)
     idx.setflags(write=False)
     tau.setflags(write=False)
-    return idx, tau
+    return pts, idx, tau
 
 
 @dataclass(frozen=True)
@@ -381,11 +384,10 @@ class _Setup:
         lin_g = np.ascontiguousarray(lin_g)
         ell_g = np.ascontiguousarray(ell_g)
         corr = np.ascontiguousarray(corr)
-        lin_st, ell_st = K.stage_rows(lin_g, ell_g, corr, delta, kap, self.x_cap)
-        lin_group = np.concatenate([np.tile(lg, 2), [-1]])
-        ell_group = np.tile(eg, 2)
-        return _Problem(grid, delta, lin_st, ell_st, lin_group, ell_group, ps, idx, tau,
-                        lin_g, ell_g, corr, self.x_cap)
+        lin_group = np.concatenate([lg, lg, [-1]])
+        ell_group = np.concatenate([eg, eg])
+        return _Problem(grid, delta, lin_group, ell_group, ps, idx, tau, lin_g, ell_g, corr, kap,
+                        self.x_cap)
 
 
 def _passes(pb: _Problem, x0: float, xn: float, backend: Backend,
@@ -398,20 +400,21 @@ def _passes(pb: _Problem, x0: float, xn: float, backend: Backend,
     backend only) only the sets the changed stages can affect are recomputed.
     """
     if backend is Backend.NUMBA:
+        rows = (pb.lin_g, pb.ell_g, pb.corr, pb.kap, pb.x_cap, pb.delta)
         if lo_hi is not None and changed is not None and changed.size:
-            lo, hi, st, stage = K.reach_backward_update(
-                pb.lin, pb.ell, pb.delta, lo_hi[0], lo_hi[1], int(changed.min()),
-                int(changed.max()))
+            lo, hi, st, stage = K.reach_backward_update_grid(
+                *rows, lo_hi[0], lo_hi[1], int(changed.min()), int(changed.max()))
         else:
-            lo, hi, st, stage = K.reach_backward(pb.lin, pb.ell, pb.delta, xn)
+            lo, hi, st, stage = K.reach_backward_grid(*rows, xn)
         if st != K.STATUS_OK:
             return st, stage, lo, hi, np.zeros(0), np.zeros(0)
-        x, u, st = K.reach_forward(pb.lin, pb.ell, pb.delta, lo, hi, x0, xn)
+        x, u, st = K.reach_forward_grid(*rows, lo, hi, x0, xn)
     else:
-        lo, hi, st, stage = K.reach_backward_reference(pb.lin, pb.ell, pb.delta, xn)
+        lin, ell = pb.stage_rows()
+        lo, hi, st, stage = K.reach_backward_reference(lin, ell, pb.delta, xn)
         if st != K.STATUS_OK:
             return st, stage, lo, hi, np.zeros(0), np.zeros(0)
-        x, u, st = K.reach_forward_reference(pb.lin, pb.ell, pb.delta, lo, hi, x0, xn)
+        x, u, st = K.reach_forward_reference(lin, ell, pb.delta, lo, hi, x0, xn)
     return st, (0 if st != K.STATUS_OK else -1), lo, hi, x, u
 
 
@@ -680,10 +683,8 @@ def solve_time_optimal(
     active = np.zeros(0, dtype=np.int64)
     for it in range(1, max_iterations + 1):
         if pb is not None and changed is not None:
-            # only some limits tightened: rebuild those stages, update the sets above them
-            K.restage(pb.lin, pb.ell, pb.lin_g, pb.ell_g, pb.corr, pb.delta,
-                      np.ascontiguousarray(kappa * (1.0 - TOPP_LIMIT_MARGIN)), pb.x_cap,
-                      changed)
+            # only some limits tightened: new factors on those stages, update the sets above
+            pb.kap[changed] = kappa[changed] * (1.0 - TOPP_LIMIT_MARGIN)
             st, stage, lo, hi, x, u = _passes(pb, x0, xn, backend, lo_hi=(lo, hi),
                                               changed=changed)
         else:
@@ -877,24 +878,10 @@ def _initial_grid(s_end: float, n: int, grade_start: bool, grade_end: bool,
     would lose time there, so the end intervals are split at ``Δ 2^-k``, ``k = 1 ... 12``.
     """
     g = np.linspace(0.0, s_end, n)
-    d = g[1]
-    extra = []
-    frac = 2.0 ** -np.arange(1, _GRADE_LEVELS + 1)
-    if grade_start:
-        extra.append(d * frac)
-    if grade_end:
-        extra.append(s_end - d * frac)
-    if knots is not None:
-        kn = np.asarray(knots, dtype=float).ravel()
-        kn = kn[(kn > 0.0) & (kn < s_end)]
-        # a knot closer than 1e-3 of a cell to a grid point moves that grid point instead
-        j = np.clip(np.rint(kn / d).astype(np.int64), 0, n - 1)
-        near = np.abs(g[j] - kn) < 1e-3 * d
-        g[j[near & (j > 0) & (j < n - 1)]] = kn[near & (j > 0) & (j < n - 1)]
-        extra.append(kn[~near])
-    if extra:
-        g = np.unique(np.concatenate([g, *extra]))
-    return g
+    kn: FloatArray = (np.zeros(0) if knots is None
+                      else np.ascontiguousarray(knots, dtype=np.float64).ravel())
+    # a knot closer than 1e-3 of a cell to a grid point moves that grid point instead (compiled)
+    return K.merge_grid(g, kn, _GRADE_FRACTIONS, grade_start, grade_end)
 
 
 def _initial_grid_cached(s_end: float, n: int, grade_start: bool, grade_end: bool,

@@ -1,0 +1,71 @@
+"""The solver's grid, sample layout and time bookkeeping (compiled helpers in topp)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from armtraj.errors import InfeasibleError
+from armtraj.timing import topp
+
+
+def test_initial_grid_properties_random() -> None:
+    """Sorted and unique; holds the uniform points (or the knots that moved them), every knot
+    inside (0, s_end), and the end grading where asked."""
+    rng = np.random.default_rng(5)
+    for _ in range(300):
+        s_end = float(rng.uniform(1e-3, 10.0))
+        n = int(rng.integers(2, 200))
+        gs, ge = bool(rng.integers(2)), bool(rng.integers(2))
+        d = s_end / (n - 1)
+        uni = np.linspace(0.0, s_end, n)
+        kn = np.concatenate([rng.uniform(-0.1, 1.1 * s_end, 8),
+                             uni[rng.integers(1, n, 3)] + rng.uniform(-1e-4, 1e-4, 3) * d])
+        g = topp._initial_grid(s_end, n, gs, ge, kn)
+        assert g[0] == 0.0 and g[-1] == s_end
+        assert np.all(np.diff(g) > 0.0)
+        inside = kn[(kn > 0.0) & (kn < s_end)]
+        # a knot is on the grid, or (two knots at one uniform point) next to the one that is
+        assert np.all(np.min(np.abs(g[None, :] - inside[:, None]), axis=1) < 2e-3 * d)
+        assert np.mean(np.isin(inside, g)) > 0.5
+        # every uniform point is there, or a knot within 1e-3 of a cell replaced it
+        dist = np.min(np.abs(g[None, :] - uni[:, None]), axis=1)
+        assert np.all(dist < 1e-3 * d)
+        frac = 2.0 ** -np.arange(1, 13)
+        if gs:
+            assert np.all(np.isin(d * frac, g)) or np.allclose(
+                np.sort(g[g < d])[-12:], np.sort(d * frac), rtol=1e-12)
+        if ge:
+            assert np.all(np.min(np.abs(g[None, :] - (s_end - d * frac)[:, None]), axis=1)
+                          <= 1e-3 * d)
+        assert g.size <= n + 24 + inside.size
+
+
+def test_scaling_times_match_closed_form() -> None:
+    rng = np.random.default_rng(9)
+    grid = np.concatenate([[0.0], np.cumsum(rng.uniform(0.01, 0.2, 40))])
+    x = rng.uniform(0.0, 2.0, grid.size)
+    x[0] = x[-1] = 0.0
+    x[7] = -1e-17  # rounding below zero is clipped
+    u = np.diff(x) / (2.0 * np.diff(grid))
+    sc = topp.TimeOptimalScaling(grid, x, u)
+    sd = np.sqrt(np.maximum(x, 0.0))
+    t = np.concatenate([[0.0], np.cumsum(2.0 * np.diff(grid) / (sd[:-1] + sd[1:]))])
+    np.testing.assert_allclose(sc.t_grid, t, rtol=1e-14, atol=0.0)
+    assert sc.x[7] == 0.0 and sc.duration == sc.t_grid[-1]
+    x2 = x.copy()
+    x2[10] = x2[11] = 0.0
+    with pytest.raises(InfeasibleError, match="path speed is 0"):
+        topp.TimeOptimalScaling(grid, x2, u)
+
+
+def test_point_layout_positions_and_indices() -> None:
+    grid = np.array([0.0, 0.1, 0.35, 1.0])
+    pts, idx, tau = topp._point_layout(grid, 5)
+    np.testing.assert_array_equal(tau, [0.0, 0.25, 0.5, 0.75, 1.0])
+    assert pts.size == 4 + 3 * 3 and idx.shape == (3, 5)
+    np.testing.assert_array_equal(pts[:4], grid)
+    for i in range(3):
+        np.testing.assert_allclose(pts[idx[i]], grid[i] + tau * (grid[i + 1] - grid[i]),
+                                   rtol=1e-15, atol=0.0)
+    assert not idx.flags.writeable
