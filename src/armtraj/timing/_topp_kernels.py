@@ -335,6 +335,10 @@ def _stage_end(
     return _bracket(up, nu, low, nl, ell, lo_n, hi_n, itd, xlo, xhi, upper)
 
 
+#: Stages whose rows the grid-row passes form at a time (tens of kB of scratch, whatever N).
+STAGE_BLOCK = 64
+
+
 @numba.njit(cache=True)
 def reach_backward(
     lin: FloatArray, ell: FloatArray, delta: FloatArray, x_end: float
@@ -351,8 +355,9 @@ def reach_backward(
         ``(lo, hi, status, stage)``: ``(N + 1,)`` bounds, :data:`STATUS_OK` or
         :data:`STATUS_EMPTY`, and the stage whose set was empty (``-1`` when none).
     """
-    g = _no_grid_rows()
-    return _backward_all(False, lin, ell, g[0], g[1], g[2], g[3], 0.0, delta, x_end)
+    lo, hi = _end_sets(delta.shape[0], x_end)
+    status, stage, _ = _backward_range(lin, ell, 0, delta, lo, hi, delta.shape[0] - 1, 0, -1)
+    return lo, hi, status, stage
 
 
 @numba.njit(cache=True)
@@ -360,104 +365,95 @@ def reach_backward_grid(
     lin_g: FloatArray, ell_g: FloatArray, corr: FloatArray, kappa: FloatArray, x_cap: float,
     delta: FloatArray, x_end: float,
 ) -> tuple[FloatArray, FloatArray, int, int]:
-    """:func:`reach_backward` with each stage's rows formed on the fly from grid-point rows.
+    """:func:`reach_backward` with the stage rows formed from grid-point rows, a block at a time.
 
     The arguments of :func:`stage_rows` replace ``lin, ell``; the stage rows are the same, value
-    for value, and nothing of size ``N R`` is formed.
+    for value, but only :data:`STAGE_BLOCK` stages of them exist at once.
     """
-    e = _no_stage_rows()
-    return _backward_all(True, e[0], e[1], lin_g, ell_g, corr, kappa, x_cap, delta, x_end)
-
-
-@numba.njit(cache=True)
-def _backward_all(from_grid: bool, lin: FloatArray, ell: FloatArray, lin_g: FloatArray,
-                  ell_g: FloatArray, corr: FloatArray, kappa: FloatArray, x_cap: float,
-                  delta: FloatArray, x_end: float) -> tuple[FloatArray, FloatArray, int, int]:
-    """Every controllable set from ``K_N = {x_end}`` (see :func:`_backward_from`)."""
-    n = delta.shape[0]
-    lo = np.zeros(n + 1)
-    hi = np.zeros(n + 1)
-    lo[n] = x_end
-    hi[n] = x_end
-    status, stage = _backward_from(from_grid, lin, ell, lin_g, ell_g, corr, kappa, x_cap, delta,
-                                   lo, hi, n - 1, -1)
+    lo, hi = _end_sets(delta.shape[0], x_end)
+    status, stage = _backward_grid_from(lin_g, ell_g, corr, kappa, x_cap, delta, lo, hi,
+                                        delta.shape[0] - 1, -1)
     return lo, hi, status, stage
 
 
 @numba.njit(cache=True)
-def _no_grid_rows() -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Empty grid-row arguments (the stage-row form of the passes)."""
-    return np.zeros((0, 0, 4)), np.zeros((0, 0, 4)), np.zeros((0, 0)), np.zeros(0)
+def _end_sets(n: int, x_end: float) -> tuple[FloatArray, FloatArray]:
+    """Set bounds ``(lo, hi)`` of ``N + 1`` grid points with ``K_N = {x_end}``."""
+    lo = np.zeros(n + 1)
+    hi = np.zeros(n + 1)
+    lo[n] = x_end
+    hi[n] = x_end
+    return lo, hi
 
 
 @numba.njit(cache=True)
-def _no_stage_rows() -> tuple[FloatArray, FloatArray]:
-    """Empty stage-row arguments (the grid-row form of the passes)."""
-    return np.zeros((0, 0, 3)), np.zeros((0, 0, 4))
-
-
-@numba.njit(cache=True, inline="always")
-def _stage_of(from_grid: bool, lin: FloatArray, ell: FloatArray, lin_g: FloatArray,
-              ell_g: FloatArray, corr: FloatArray, kappa: FloatArray, x_cap: float,
-              delta: FloatArray, i: int, lin_s: FloatArray, ell_s: FloatArray
-              ) -> tuple[FloatArray, FloatArray]:
-    """Stage ``i``'s rows: formed into the scratch ``lin_s, ell_s``, or the stored ones."""
-    if from_grid:
-        _stage_one(lin_s, ell_s, lin_g, ell_g, corr, delta, kappa, x_cap, i)
-        return lin_s, ell_s
-    return lin[i], ell[i]
+def _block_rows(lin_g: FloatArray, ell_g: FloatArray, corr: FloatArray, kappa: FloatArray,
+                x_cap: float, delta: FloatArray, first: int, last: int, lin: FloatArray,
+                ell: FloatArray) -> None:
+    """Stage rows of stages ``first ... last`` into ``lin[0 ...]``, ``ell[0 ...]``."""
+    for i in range(first, last + 1):
+        _stage_one(lin, ell, lin_g, ell_g, corr, delta, kappa, x_cap, i, i - first)
 
 
 @numba.njit(cache=True)
-def _stage_shapes(from_grid: bool, lin: FloatArray, ell: FloatArray, lin_g: FloatArray,
-                  ell_g: FloatArray) -> tuple[int, int]:
-    """Rows per stage ``(R, E)`` of either form."""
-    if from_grid:
-        return 2 * lin_g.shape[1] + 1, 2 * ell_g.shape[1]
-    return lin.shape[1], ell.shape[1]
+def _backward_grid_from(lin_g: FloatArray, ell_g: FloatArray, corr: FloatArray,
+                        kappa: FloatArray, x_cap: float, delta: FloatArray, lo: FloatArray,
+                        hi: FloatArray, start: int, stop_below: int) -> tuple[int, int]:
+    """:func:`_backward_range` over stages ``start ... 0``, rows formed block by block."""
+    lin = np.empty((STAGE_BLOCK, 2 * lin_g.shape[1] + 1, 3))
+    ell = np.empty((STAGE_BLOCK, 2 * ell_g.shape[1], 4))
+    last = start
+    while last >= 0:
+        first = max(last - STAGE_BLOCK + 1, 0)
+        _block_rows(lin_g, ell_g, corr, kappa, x_cap, delta, first, last, lin, ell)
+        status, stage, stopped = _backward_range(lin, ell, first, delta, lo, hi, last, first,
+                                                 stop_below)
+        if status != STATUS_OK or stopped:
+            return status, stage
+        last = first - 1
+    return STATUS_OK, -1
 
 
 @numba.njit(cache=True)
-def _backward_from(from_grid: bool, lin: FloatArray, ell: FloatArray, lin_g: FloatArray,
-                   ell_g: FloatArray, corr: FloatArray, kappa: FloatArray, x_cap: float,
-                   delta: FloatArray, lo: FloatArray, hi: FloatArray, start: int,
-                   stop_below: int) -> tuple[int, int]:
-    """Recompute ``K_i`` for ``i = start ... 0`` in place (``K_{start+1}`` given).
+def _backward_range(lin: FloatArray, ell: FloatArray, off: int, delta: FloatArray,
+                    lo: FloatArray, hi: FloatArray, start: int, stop: int, stop_below: int
+                    ) -> tuple[int, int, bool]:
+    """Recompute ``K_i`` for ``i = start`` down to ``stop`` in place (``K_{start+1}`` given).
 
-    Stage rows come from ``lin, ell`` or, with ``from_grid``, are formed from the grid rows
-    (:func:`_stage_one`). Below stage ``stop_below`` (whose rows and successor set are
-    unchanged) the pass stops as soon as a set comes out equal to the one already stored: every
-    earlier set is then unchanged too. ``stop_below = -1`` recomputes all.
+    Stage ``i``'s rows are ``lin[i - off]``, ``ell[i - off]``. Below stage ``stop_below`` (whose
+    rows and successor set are unchanged) the pass stops as soon as a set comes out equal to
+    the one already stored: every earlier set is then unchanged too (``stop_below = -1``
+    recomputes all).
+
+    Returns:
+        ``(status, stage, stopped)``: as :func:`reach_backward`, and whether it stopped early.
     """
-    R, E = _stage_shapes(from_grid, lin, ell, lin_g, ell_g)
-    lin_s = np.empty((R, 3))
-    ell_s = np.empty((E, 4))
+    R = lin.shape[1]
     up = np.empty((R, 2))
     low = np.empty((R, 2))
-    en = np.empty((E, 7))
-    for i in range(start, -1, -1):
-        li, ei = _stage_of(from_grid, lin, ell, lin_g, ell_g, corr, kappa, x_cap, delta, i,
-                           lin_s, ell_s)
+    en = np.empty((ell.shape[1], 7))
+    for i in range(start, stop - 1, -1):
+        j = i - off
         td = 2.0 * delta[i]
-        xlo, xhi, ok = _domain(li, ei)
+        xlo, xhi, ok = _domain(lin[j], ell[j])
         if not ok or xlo > xhi:
-            return STATUS_EMPTY, i
+            return STATUS_EMPTY, i, False
         if xhi > 1e300:
             xhi = 1e300
-        nu, nl = _normalise(li, ei, up, low, en)
+        nu, nl = _normalise(lin[j], ell[j], up, low, en)
         itd = 1.0 / td
         a, oka = _stage_end(up, nu, low, nl, en, lo[i + 1], hi[i + 1], itd, xlo, xhi, False)
         if not oka:
-            return STATUS_EMPTY, i
+            return STATUS_EMPTY, i, False
         b, okb = _stage_end(up, nu, low, nl, en, lo[i + 1], hi[i + 1], itd, a, xhi, True)
         if not okb:
-            return STATUS_EMPTY, i
+            return STATUS_EMPTY, i, False
         same = lo[i] == a and hi[i] == b
         lo[i] = a
         hi[i] = b
         if same and i < stop_below:
-            break
-    return STATUS_OK, -1
+            return STATUS_OK, -1, True
+    return STATUS_OK, -1, False
 
 
 @numba.njit(cache=True)
@@ -475,9 +471,7 @@ def reach_backward_update(
     """
     lo2 = lo.copy()
     hi2 = hi.copy()
-    g = _no_grid_rows()
-    status, stage = _backward_from(False, lin, ell, g[0], g[1], g[2], g[3], 0.0, delta, lo2,
-                                   hi2, last, first)
+    status, stage, _ = _backward_range(lin, ell, 0, delta, lo2, hi2, last, 0, first)
     return lo2, hi2, status, stage
 
 
@@ -489,9 +483,8 @@ def reach_backward_update_grid(
     """:func:`reach_backward_update` from grid-point rows (see :func:`reach_backward_grid`)."""
     lo2 = lo.copy()
     hi2 = hi.copy()
-    e = _no_stage_rows()
-    status, stage = _backward_from(True, e[0], e[1], lin_g, ell_g, corr, kappa, x_cap, delta,
-                                   lo2, hi2, last, first)
+    status, stage = _backward_grid_from(lin_g, ell_g, corr, kappa, x_cap, delta, lo2, hi2, last,
+                                        first)
     return lo2, hi2, status, stage
 
 
@@ -520,8 +513,10 @@ def reach_forward(
         ``(x, u, status)``: ``(N + 1,)`` states, ``(N,)`` controls, :data:`STATUS_OK` or
         :data:`STATUS_START` when ``x_start`` is not in ``K_0``.
     """
-    g = _no_grid_rows()
-    return _forward(False, lin, ell, g[0], g[1], g[2], g[3], 0.0, delta, lo, hi, x_start, x_end)
+    x, u, st = _forward_start(delta.shape[0], hi[0], lo[0], x_start)
+    if st == STATUS_OK:
+        _forward_range(lin, ell, 0, delta, lo, hi, x, u, 0, delta.shape[0] - 1, x_end)
+    return x, u, st
 
 
 @numba.njit(cache=True)
@@ -530,38 +525,49 @@ def reach_forward_grid(
     delta: FloatArray, lo: FloatArray, hi: FloatArray, x_start: float, x_end: float,
 ) -> tuple[FloatArray, FloatArray, int]:
     """:func:`reach_forward` from grid-point rows (see :func:`reach_backward_grid`)."""
-    e = _no_stage_rows()
-    return _forward(True, e[0], e[1], lin_g, ell_g, corr, kappa, x_cap, delta, lo, hi, x_start,
-                    x_end)
+    n = delta.shape[0]
+    x, u, st = _forward_start(n, hi[0], lo[0], x_start)
+    if st != STATUS_OK:
+        return x, u, st
+    lin = np.empty((STAGE_BLOCK, 2 * lin_g.shape[1] + 1, 3))
+    ell = np.empty((STAGE_BLOCK, 2 * ell_g.shape[1], 4))
+    for first in range(0, n, STAGE_BLOCK):
+        last = min(first + STAGE_BLOCK, n) - 1
+        _block_rows(lin_g, ell_g, corr, kappa, x_cap, delta, first, last, lin, ell)
+        _forward_range(lin, ell, first, delta, lo, hi, x, u, first, last, x_end)
+    return x, u, STATUS_OK
 
 
 @numba.njit(cache=True)
-def _forward(from_grid: bool, lin: FloatArray, ell: FloatArray, lin_g: FloatArray,
-             ell_g: FloatArray, corr: FloatArray, kappa: FloatArray, x_cap: float,
-             delta: FloatArray, lo: FloatArray, hi: FloatArray, x_start: float, x_end: float,
-             ) -> tuple[FloatArray, FloatArray, int]:
-    """The greedy pass of :func:`reach_forward`, stage rows as in :func:`_backward_from`."""
-    n = delta.shape[0]
+def _forward_start(n: int, hi0: float, lo0: float, x_start: float
+                   ) -> tuple[FloatArray, FloatArray, int]:
+    """``(x, u, status)`` of the forward pass before its first step (``x_0`` checked)."""
     x = np.zeros(n + 1)
     u = np.zeros(n)
-    tol0 = TOPP_FEAS_RTOL * (1.0 + abs(hi[0]))
-    if x_start > hi[0] + tol0 or x_start < lo[0] - tol0:
+    tol0 = TOPP_FEAS_RTOL * (1.0 + abs(hi0))
+    if x_start > hi0 + tol0 or x_start < lo0 - tol0:
         return x, u, STATUS_START
     x[0] = x_start
-    R, E = _stage_shapes(from_grid, lin, ell, lin_g, ell_g)
-    lin_s = np.empty((R, 3))
-    ell_s = np.empty((E, 4))
+    return x, u, STATUS_OK
+
+
+@numba.njit(cache=True)
+def _forward_range(lin: FloatArray, ell: FloatArray, off: int, delta: FloatArray,
+                   lo: FloatArray, hi: FloatArray, x: FloatArray, u: FloatArray, first: int,
+                   last: int, x_end: float) -> None:
+    """Greedy steps of stages ``first ... last`` (rows of stage ``i`` at ``lin[i - off]``)."""
+    n = delta.shape[0]
+    R = lin.shape[1]
     up = np.empty((R, 2))
     low = np.empty((R, 2))
-    en = np.empty((E, 7))
-    for i in range(n):
+    en = np.empty((ell.shape[1], 7))
+    for i in range(first, last + 1):
         td = 2.0 * delta[i]
         if i == n - 1:
             xn = x_end
         else:
-            li, ei = _stage_of(from_grid, lin, ell, lin_g, ell_g, corr, kappa, x_cap, delta, i,
-                               lin_s, ell_s)
-            nu, nl = _normalise(li, ei, up, low, en)
+            j = i - off
+            nu, nl = _normalise(lin[j], ell[j], up, low, en)
             U, _, L, _ = _ubounds_n(up, nu, low, nl, en, x[i], lo[i + 1], hi[i + 1],
                                     1.0 / td)
             xn = x[i] + td * U
@@ -573,7 +579,6 @@ def _forward(from_grid: bool, lin: FloatArray, ell: FloatArray, lin_g: FloatArra
             xn = 0.0
         x[i + 1] = xn
         u[i] = (xn - x[i]) / td
-    return x, u, STATUS_OK
 
 
 # ----------------------------------------------------------------------------- reference
@@ -874,15 +879,15 @@ def stage_rows(
     lin = np.empty((n, 2 * R + 1, 3))
     ell = np.empty((n, 2 * E, 4))
     for i in range(n):
-        _stage_one(lin[i], ell[i], lin_g, ell_g, corr, delta, kappa, x_cap, i)
+        _stage_one(lin, ell, lin_g, ell_g, corr, delta, kappa, x_cap, i, i)
     return lin, ell
 
 
 @numba.njit(cache=True)
 def _stage_one(lin: FloatArray, ell: FloatArray, lin_g: FloatArray, ell_g: FloatArray,
                corr: FloatArray, delta: FloatArray, kappa: FloatArray, x_cap: float,
-               i: int) -> None:
-    """Stage ``i``'s rows (see :func:`stage_rows`) into ``lin (2 R + 1, 3)``, ``ell (2 E, 4)``."""
+               i: int, t: int) -> None:
+    """Stage ``i``'s rows (see :func:`stage_rows`) into ``lin[t]``, ``ell[t]``."""
     R = lin_g.shape[1]
     E = ell_g.shape[1]
     kap = kappa[i]
@@ -897,21 +902,21 @@ def _stage_one(lin: FloatArray, ell: FloatArray, lin_g: FloatArray, ell_g: Float
             if gl != 0.0:
                 g += kap * gl
             j = kk * R + r
-            lin[j, 0] = a + t2 * b
-            lin[j, 1] = b
-            lin[j, 2] = g - b * corr[i, r]
+            lin[t, j, 0] = a + t2 * b
+            lin[t, j, 1] = b
+            lin[t, j, 2] = g - b * corr[i, r]
         for r in range(E):
             pp = ell_g[p, r, 0]
             pq = ell_g[p, r, 1]
             qq = ell_g[p, r, 2]
             j = kk * E + r
-            ell[j, 0] = pp + 2.0 * t2 * pq + t2 * t2 * qq
-            ell[j, 1] = pq + t2 * qq
-            ell[j, 2] = qq
-            ell[j, 3] = kap * ell_g[p, r, 3]
-    lin[2 * R, 0] = 0.0
-    lin[2 * R, 1] = 1.0
-    lin[2 * R, 2] = x_cap
+            ell[t, j, 0] = pp + 2.0 * t2 * pq + t2 * t2 * qq
+            ell[t, j, 1] = pq + t2 * qq
+            ell[t, j, 2] = qq
+            ell[t, j, 3] = kap * ell_g[p, r, 3]
+    lin[t, 2 * R, 0] = 0.0
+    lin[t, 2 * R, 1] = 1.0
+    lin[t, 2 * R, 2] = x_cap
 
 
 #: Kinds of :func:`speed_rows`: joint velocity (one row per limited joint), tool speed (one row).
