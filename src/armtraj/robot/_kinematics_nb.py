@@ -56,6 +56,10 @@ def _tool_core(
     zz = np.empty((dof, 3, BLOCK))
     pp = np.empty((dof + 1, 3, BLOCK))
     st = np.empty((12, BLOCK))  # v, ω, a, α
+    dh = np.zeros(dof, dtype=np.bool_)
+    for i in range(1, dof):
+        dh[i] = (F[i, 0, 0] == 1.0 and F[i, 0, 1] == 0.0 and F[i, 0, 2] == 0.0
+                 and F[i, 1, 0] == 0.0 and F[i, 2, 0] == 0.0 and F[i, 1, 3] == 0.0)
     for start in range(0, n_s, BLOCK):
         m = min(BLOCK, n_s - start)
         for k in range(m):
@@ -74,7 +78,19 @@ def _tool_core(
                 t[r, k] = fr
         # --- the chain
         for i in range(dof):
-            if i > 0:
+            if i > 0 and dh[i]:
+                # F = [[1, 0, 0, a], [0, c, -s, 0], [0, s, c, d]] (a DH link): the general
+                # product below with its zero terms left out (bit for bit the same values)
+                f11, f12, f21, f22 = F[i, 1, 1], F[i, 1, 2], F[i, 2, 1], F[i, 2, 2]
+                f03, f23 = F[i, 0, 3], F[i, 2, 3]
+                for rr in range(3):
+                    for k in range(m):
+                        e0, e1, e2 = t[4 * rr, k], t[4 * rr + 1, k], t[4 * rr + 2, k]
+                        e3 = t[4 * rr + 3, k]
+                        t[4 * rr + 1, k] = e1 * f11 + e2 * f21
+                        t[4 * rr + 2, k] = e1 * f12 + e2 * f22
+                        t[4 * rr + 3, k] = e0 * f03 + e2 * f23 + e3
+            elif i > 0:
                 f00, f01, f02, f03 = F[i, 0, 0], F[i, 0, 1], F[i, 0, 2], F[i, 0, 3]
                 f10, f11, f12, f13 = F[i, 1, 0], F[i, 1, 1], F[i, 1, 2], F[i, 1, 3]
                 f20, f21, f22, f23 = F[i, 2, 0], F[i, 2, 1], F[i, 2, 2], F[i, 2, 3]

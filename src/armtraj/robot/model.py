@@ -407,7 +407,10 @@ class Robot:
         shifts the origin), which is what the compiled tool kernels exploit. Top 3x4 blocks.
         """
         def align(a: FloatArray) -> FloatArray:
-            # a right-handed frame whose z is the unit axis a
+            # a right-handed frame whose z is the unit axis a (the identity for z itself, so
+            # that DH chains keep their sparse frames)
+            if a[0] == 0.0 and a[1] == 0.0 and a[2] == 1.0:
+                return np.eye(4)
             t = np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
             x = np.cross(t, a)
             x /= np.linalg.norm(x)

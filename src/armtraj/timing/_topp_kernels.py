@@ -1064,15 +1064,31 @@ def _between_one(r: FloatArray, i: int, worst: FloatArray, rmax: FloatArray,
                  where: FloatArray, cap: FloatArray) -> None:
     """:func:`between_bound` of one interval: ``r (c, G)`` -> ``worst[i], rmax[i], where[i]``.
 
-    A first sweep finds each quantity's largest sample and largest concave curvature ``w``;
-    a quantity whose bound cannot reach the largest sample of all (each segment's bound is at
-    most ``max(a, b) + w / 8``; a margin covers rounding) can neither hold the result nor
-    decide where it lies, and its segments are not scanned (``cap (G,)`` is scratch).
+    A first sweep finds each quantity's largest and smallest samples, a second the largest
+    concave curvature ``w`` of the quantities that can still matter; a quantity whose bound
+    cannot reach the largest sample of all (each segment's bound is at most ``max(a, b) +
+    w / 8``; a margin covers rounding) can neither hold the result nor decide where it lies,
+    and its segments are not scanned (``cap (G,)`` is scratch).
     """
     c, G = r.shape
     h = 1.0 / (c - 1)
     best = -_INF
     for g in range(G):
+        top = -_INF
+        bot = _INF
+        for k in range(c):
+            top = max(top, r[k, g])
+            bot = min(bot, r[k, g])
+        if top > rmax[i, g]:
+            rmax[i, g] = top
+        if top > best:
+            best = top
+        # every second difference of samples in [bot, top] is at most 2 (top - bot) in size, the
+        # extrapolated ones 6 (top - bot): the bound below can only exceed ``cap`` (exact skip)
+        cap[g] = top + 0.75 * (top - bot) + 1e-14 * (abs(top) + 6.0 * (top - bot))
+    for g in range(G):
+        if cap[g] < best:
+            continue
         top = -_INF
         wmax = 0.0
         for k in range(c):
@@ -1087,11 +1103,7 @@ def _between_one(r: FloatArray, i: int, worst: FloatArray, rmax: FloatArray,
             d1 = r[c - 3, g] - 2.0 * r[c - 2, g] + r[c - 1, g]
             d2 = r[c - 4, g] - 2.0 * r[c - 3, g] + r[c - 2, g]
             wmax = max(wmax, -(2.0 * d1 - d2))
-        if top > rmax[i, g]:
-            rmax[i, g] = top
         cap[g] = top + 0.125 * wmax + 1e-14 * (abs(top) + wmax)
-        if top > best:
-            best = top
     for g in range(G):
         if cap[g] < best or cap[g] < worst[i]:
             continue
@@ -1138,6 +1150,12 @@ def _side(v: float, ihi: float, ilo: float) -> float:
     >=`` the second, else the other way round, so one product suffices.
     """
     return v * ihi if v >= 0.0 else v * ilo
+
+
+@numba.njit(cache=True, inline="always")
+def _norm3(a: float, b: float, c: float) -> float:
+    """Euclidean norm of ``(a, b, c)``, summed in that order."""
+    return math.sqrt(a * a + b * b + c * c)
 
 
 @numba.njit(cache=True)
@@ -1222,18 +1240,17 @@ def dense_check_simple(
                 r[k, o + j] = _side(dq[p, jj] * ui + ddq[p, jj] * xk, ja_ihi[j], ja_ilo[j])
             for t in range(tool_kind.size):
                 kind = tool_kind[t]
-                d1 = w1 if kind % 2 else p1
-                d2 = w2 if kind % 2 else p2
-                acc2 = 0.0
-                if kind < 2:
-                    for e in range(3):
-                        acc2 += d1[p, e] * d1[p, e]
-                    val = math.sqrt(acc2) * sq
+                # (no array is chosen per sample: that would cost a reference count each time)
+                if kind == 0:
+                    val = _norm3(p1[p, 0], p1[p, 1], p1[p, 2]) * sq
+                elif kind == 1:
+                    val = _norm3(w1[p, 0], w1[p, 1], w1[p, 2]) * sq
+                elif kind == 2:
+                    val = _norm3(p1[p, 0] * ui + p2[p, 0] * xk, p1[p, 1] * ui + p2[p, 1] * xk,
+                                 p1[p, 2] * ui + p2[p, 2] * xk)
                 else:
-                    for e in range(3):
-                        a_e = d1[p, e] * ui + d2[p, e] * xk
-                        acc2 += a_e * a_e
-                    val = math.sqrt(acc2)
+                    val = _norm3(w1[p, 0] * ui + w2[p, 0] * xk, w1[p, 1] * ui + w2[p, 1] * xk,
+                                 w1[p, 2] * ui + w2[p, 2] * xk)
                 r[k, offsets[2 + t]] = val * tool_ilim[t]
         _between_one(r, m, worst, rmax, where, cap)
         e0 = -_INF
