@@ -69,3 +69,21 @@ def test_point_layout_positions_and_indices() -> None:
         np.testing.assert_allclose(pts[idx[i]], grid[i] + tau * (grid[i + 1] - grid[i]),
                                    rtol=1e-15, atol=0.0)
     assert not idx.flags.writeable
+
+
+def test_limits_memo_is_per_object_and_checks_the_robot_each_time() -> None:
+    import armtraj
+    from armtraj.errors import ArmtrajError
+    from armtraj.limits import Limits
+
+    puma = armtraj.load_robot("puma560")
+    lim = Limits(dof=6, joint_velocity=np.ones(6), tool_speed=0.5)
+    a = topp._static_of(puma, lim)
+    assert topp._static_of(puma, lim) is a  # built once per Limits object
+    assert topp._static_of(puma, lim.replace(tool_speed=0.4)) is not a  # a new object
+    with pytest.raises(ArmtrajError, match="need a robot model"):
+        topp._static_of(None, lim)  # the robot checks run on every call
+    other = Limits(dof=5, joint_velocity=np.ones(5))
+    topp._static_of(None, other)
+    with pytest.raises(ArmtrajError, match="dof"):
+        topp._static_of(puma, other)

@@ -243,8 +243,6 @@ def _point_layout(grid: FloatArray, c: int) -> tuple[FloatArray, np.ndarray, Flo
 class _Static:
     """What a request's limits alone fix: constraints, quantity names, offsets, needs, check."""
 
-    limits: Limits
-    robot_none: bool
     constraints: tuple[StageConstraint, ...]
     names: tuple[str, ...]
     offsets: np.ndarray
@@ -255,8 +253,17 @@ class _Static:
 def _static_of(robot: Robot | None, limits: Limits) -> _Static:
     """:class:`_Static` of ``limits``: what the limits alone fix for one solve.
 
-    Built afresh for every request (no module-level cache: the library keeps no global state).
+    Kept on the :class:`Limits` object itself, which is immutable (its arrays are read-only
+    copies), so that planning many paths under the same limits builds it once; there is no
+    module-level cache (the library keeps no global state). The checks that involve the robot
+    run on every call.
     """
+    if robot is not None and robot.dof != limits.dof:
+        build_constraints(robot, limits)  # raises the dof mismatch
+    key = "_topp_static" if robot is not None else "_topp_static_no_robot"
+    memo = limits.__dict__.get(key)
+    if isinstance(memo, _Static):
+        return memo
     cons = build_constraints(robot, limits)
     needs: tuple[str, ...] = ()
     if any(isinstance(c, ToolSpeedConstraint | ToolAccelerationConstraint) for c in cons):
@@ -265,8 +272,10 @@ def _static_of(robot: Robot | None, limits: Limits) -> _Static:
         needs += ("torque", "coulomb", "crossing")
     offsets = np.cumsum([0] + [len(c.names) for c in cons])
     offsets.setflags(write=False)
-    return _Static(limits, robot is None, tuple(cons), tuple(n for c in cons for n in c.names),
-                   offsets, needs, _simple_check(cons))
+    st = _Static(tuple(cons), tuple(n for c in cons for n in c.names), offsets, needs,
+                 _simple_check(cons))
+    limits.__dict__[key] = st
+    return st
 
 
 class _Setup:
