@@ -4,10 +4,10 @@ The sample-by-sample twin of :func:`armtraj.path.ik_path._hermite_eval` (its Num
 which ``tests/test_topp_speed_paths.py`` compares against): the same segment lookup
 (``searchsorted(side="right") - 1`` clipped to the segments; the previous point's segment is
 tried first, so ordered points cost no search), the same normalised coordinate
-``u = (s - s_i) / h`` and the same polynomial, summed from the powers of ``u`` (shared by the
-joints; shorter dependency chains than the reference's Horner recursion), the derivatives
-scaled by ``1/h`` and ``1/h²`` computed once per point: the results agree with the reference
-to rounding.
+``u = (s - s_i) / h`` and the same polynomials, summed from the powers of ``u`` (shared by the
+joints; shorter dependency chains than the reference's Horner recursion) with the derivative
+coefficients and their ``1/h``, ``1/h²`` formed once per segment (:func:`derivative_tables`):
+the results agree with the reference to rounding.
 """
 
 from __future__ import annotations
@@ -17,27 +17,53 @@ import numpy as np
 
 from armtraj._typing import FloatArray
 
-__all__ = ["hermite_eval_kernel"]
+__all__ = ["derivative_tables", "hermite_eval", "hermite_eval_kernel"]
+
+
+@numba.njit(cache=True)
+def derivative_tables(s_knots: FloatArray, coef: FloatArray) -> FloatArray:
+    """Per segment, the value and derivative polynomials in ``u`` with ``1/h``, ``1/h²`` folded.
+
+    Row ``k`` of ``tab[i, :6]`` is ``c_k`` (the value), of ``tab[i, 6:11]`` ``(k + 1) c_{k+1} / h``
+    (``dq/ds``) and of ``tab[i, 11:15]`` ``(k + 2)(k + 1) c_{k+2} / h²`` (``d²q/ds²``), so that
+    each point costs one polynomial per output and nothing else.
+
+    Returns:
+        ``(n - 1, 15, dof)``.
+    """  # pragma: no cover - compiled
+    n_seg, _, dof = coef.shape
+    tab = np.empty((n_seg, 15, dof))
+    for i in range(n_seg):
+        ih = 1.0 / (s_knots[i + 1] - s_knots[i])
+        ihh = ih * ih
+        for j in range(dof):
+            for k in range(6):
+                tab[i, k, j] = coef[i, k, j]
+            for k in range(5):
+                tab[i, 6 + k, j] = (k + 1) * coef[i, k + 1, j] * ih
+            for k in range(4):
+                tab[i, 11 + k, j] = (k + 2) * (k + 1) * coef[i, k + 2, j] * ihh
+    return tab
 
 
 @numba.njit(cache=True)
 def hermite_eval_kernel(
-    s_knots: FloatArray, coef: FloatArray, s: FloatArray,
+    s_knots: FloatArray, tab: FloatArray, s: FloatArray,
     q: FloatArray, d1: FloatArray, d2: FloatArray,
 ) -> None:  # pragma: no cover - compiled
     """Values and first two derivatives of the quintic Hermite interpolant at ``s``.
 
     Args:
         s_knots: ``(n,)`` increasing knots.
-        coef: ``(n - 1, 6, dof)`` coefficients in ascending powers of ``u`` (from
-            :func:`armtraj.path.ik_path.quintic_hermite`).
+        tab: ``(n - 1, 15, dof)`` the :func:`derivative_tables` of the coefficients of
+            :func:`armtraj.path.ik_path.quintic_hermite`.
         s: ``(N,)`` path parameters.
         q: ``(N, dof)`` output values.
         d1: ``(N, dof)`` output first derivatives dq/ds.
         d2: ``(N, dof)`` output second derivatives d²q/ds².
     """
-    n_seg = coef.shape[0]
-    dof = coef.shape[2]
+    n_seg = tab.shape[0]
+    dof = tab.shape[2]
     n_k = s_knots.size
     i = 0
     for m in range(s.size):
@@ -58,30 +84,33 @@ def hermite_eval_kernel(
                 i = 0
             elif i > n_seg - 1:
                 i = n_seg - 1
-        h = s_knots[i + 1] - s_knots[i]
-        u = (sm - s_knots[i]) / h
-        ih = 1.0 / h
-        ihh = ih * ih
+        u = (sm - s_knots[i]) / (s_knots[i + 1] - s_knots[i])
         u2 = u * u
         u3 = u2 * u
         u4 = u2 * u2
         u5 = u4 * u
         for j in range(dof):
-            c0, c1, c2 = coef[i, 0, j], coef[i, 1, j], coef[i, 2, j]
-            c3, c4, c5 = coef[i, 3, j], coef[i, 4, j], coef[i, 5, j]
             # powers of u shared by the joints: short dependency chains (not Horner's)
-            q[m, j] = (c0 + c1 * u) + (c2 * u2 + c3 * u3) + (c4 * u4 + c5 * u5)
-            d1[m, j] = ((c1 + 2.0 * c2 * u) + (3.0 * c3 * u2 + 4.0 * c4 * u3)
-                        + 5.0 * c5 * u4) * ih
-            d2[m, j] = ((2.0 * c2 + 6.0 * c3 * u) + (12.0 * c4 * u2 + 20.0 * c5 * u3)) * ihh
+            q[m, j] = ((tab[i, 0, j] + tab[i, 1, j] * u) + (tab[i, 2, j] * u2 + tab[i, 3, j] * u3)
+                       + (tab[i, 4, j] * u4 + tab[i, 5, j] * u5))
+            d1[m, j] = ((tab[i, 6, j] + tab[i, 7, j] * u) + (tab[i, 8, j] * u2
+                        + tab[i, 9, j] * u3) + tab[i, 10, j] * u4)
+            d2[m, j] = ((tab[i, 11, j] + tab[i, 12, j] * u) + (tab[i, 13, j] * u2
+                        + tab[i, 14, j] * u3))
+
 
 def hermite_eval(
-    s_knots: FloatArray, coef: FloatArray, s: FloatArray
+    s_knots: FloatArray, coef: FloatArray, s: FloatArray, tab: FloatArray | None = None
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``(q, q', q'')``, each ``(N, dof)``, at ``s`` ``(N,)`` (see :func:`hermite_eval_kernel`)."""
+    """``(q, q', q'')``, each ``(N, dof)``, at ``s`` ``(N,)`` (see :func:`hermite_eval_kernel`).
+
+    ``tab`` is ``derivative_tables(s_knots, coef)`` when the caller keeps it (a path does).
+    """
     sa = np.ascontiguousarray(s, dtype=float)
+    knots = np.ascontiguousarray(s_knots, dtype=float)
+    if tab is None:
+        tab = derivative_tables(knots, np.ascontiguousarray(coef, dtype=float))
     n, dof = sa.size, coef.shape[2]
     q, d1, d2 = np.empty((3, n, dof))  # one block
-    hermite_eval_kernel(np.ascontiguousarray(s_knots, dtype=float),
-                        np.ascontiguousarray(coef, dtype=float), sa, q, d1, d2)
+    hermite_eval_kernel(knots, tab, sa, q, d1, d2)
     return q, d1, d2

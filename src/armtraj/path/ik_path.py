@@ -159,6 +159,10 @@ class CartesianJointPath(JointPath):
         for a in (self.s_knots, self.q_knots, self.dq_knots, self.ddq_knots):
             a.setflags(write=False)
         self._coef = quintic_hermite(self.s_knots, self.q_knots, self.dq_knots, self.ddq_knots)
+        from armtraj.path._hermite_nb import derivative_tables
+
+        self._tab = derivative_tables(self.s_knots, np.ascontiguousarray(self._coef))
+        self._tab.setflags(write=False)
         self.dof = self.q_knots.shape[1]
         self.s_end = float(cartesian.s_end)
         self.g_p, self.g_r = float(g_p), float(g_r)
@@ -170,7 +174,7 @@ class CartesianJointPath(JointPath):
         # compiled twin of _hermite_eval (the NumPy reference; equal to rounding, tested)
         from armtraj.path._hermite_nb import hermite_eval
 
-        q, dq, ddq = hermite_eval(self.s_knots, self._coef, s)
+        q, dq, ddq = hermite_eval(self.s_knots, self._coef, s, self._tab)
         return PathSample(q, dq, ddq)
 
     def __repr__(self) -> str:
