@@ -783,35 +783,41 @@ def merge_grid(g: FloatArray, knots: FloatArray, frac: FloatArray, grade_start: 
             jn = 0 if jr < 0 else (n - 1 if jr > n - 1 else jr)
             at[k] = jn
             move[k] = abs(g[jn] - kv) < 1e-3 * d
-    buf = np.empty(n + 2 * frac.size + nk)
-    m = 0
     for k in range(nk):
         if inside[k] and move[k]:
             if 0 < at[k] < n - 1:
                 g[at[k]] = knots[k]
-    for j in range(n):
-        buf[m] = g[j]
-        m += 1
+    extra = np.empty(2 * frac.size + nk)
+    m = 0
     if grade_start:
         for f in frac:
-            buf[m] = d * f
+            extra[m] = d * f
             m += 1
     if grade_end:
         for f in frac:
-            buf[m] = s_end - d * f
+            extra[m] = s_end - d * f
             m += 1
     for k in range(nk):
         if inside[k] and not move[k]:
-            buf[m] = knots[k]
+            extra[m] = knots[k]
             m += 1
-    if m == n:  # nothing added: the (possibly moved) uniform points, in order
+    if m == 0:  # nothing added: the (possibly moved) uniform points, in order
         return g
-    srt = np.sort(buf[:m])
-    out = np.empty(m)
+    # the few extra points sorted, then merged with the (sorted) uniform ones, repeats dropped
+    ex = np.sort(extra[:m])
+    out = np.empty(n + m)
     q = 0
-    for j in range(m):
-        if j == 0 or srt[j] != srt[j - 1]:
-            out[q] = srt[j]
+    a = 0
+    b = 0
+    while a < n or b < m:
+        if b >= m or (a < n and g[a] <= ex[b]):
+            v = g[a]
+            a += 1
+        else:
+            v = ex[b]
+            b += 1
+        if q == 0 or v != out[q - 1]:
+            out[q] = v
             q += 1
     return out[:q].copy()
 
@@ -972,26 +978,30 @@ def speed_rows(kind: int, d: FloatArray, cols: np.ndarray, hi: FloatArray, lo: F
     R = cols.size if kind == SPEED_JOINT else 1
     lin_g = np.zeros((ng, R, 4))
     xb_g = np.full(ng, _INF)
+    xg = np.empty((ng, R))  # x̄ at the grid points (the interval ends), formed once
     for p in range(ng):
         for r in range(R):
             b, g = _speed_row(kind, d, cols, hi, lo, p, r)
             lin_g[p, r, 1] = b
             lin_g[p, r, 2] = g
-            if b > 0.0:
-                v = g / b
-                if v < xb_g[p]:
-                    xb_g[p] = v
+            v = g / b if b > 0.0 else _INF
+            xg[p, r] = v
+            if v < xb_g[p]:
+                xb_g[p] = v
     corr = np.zeros((n, R))
     xb = np.empty(c)
     for i in range(n):
         for r in range(R):
-            finite = True
-            for k in range(c):
+            xb[0] = xg[idx[i, 0], r]
+            xb[c - 1] = xg[idx[i, c - 1], r]
+            finite = math.isfinite(xb[0]) and math.isfinite(xb[c - 1])
+            for k in range(1, c - 1):
+                if not finite:
+                    break
                 b, g = _speed_row(kind, d, cols, hi, lo, idx[i, k], r)
                 v = g / b if b > 0.0 else _INF
                 if not math.isfinite(v):
                     finite = False
-                    break
                 xb[k] = v
             if not finite:
                 continue
