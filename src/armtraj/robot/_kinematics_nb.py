@@ -10,14 +10,20 @@ loop over samples that LLVM vectorises:
 2. the chain of ``Robot._z_chain``: fixed frames ``F_i`` between motions about (or along) the
    local z axis. In the running product ``F_0 Z(θ_1) ... F_{i-1}`` the z column is joint ``i``'s
    axis ``z_i`` and the origin a point ``p_i`` on it (base-reference frame); a rotation about z
-   only mixes two columns, a translation along z only moves the origin;
+   only mixes two columns, a translation along z only moves the origin, and a DH link's frame
+   (``[[1, 0, 0, a], [0, c, -s, 0], [0, s, c, d]]``) multiplies only its non-zero terms;
 3. the velocity/acceleration recursion over the joints, from ``z_i``, ``p_i`` and the tool
    point ``p_n``. With ``r = p_{i+1} - p_i`` and ``ż_i = ω_{i-1} × z_i``:
 
    - revolute: ``α_i = α_{i-1} + z q̈ + ż q̇``, ``ω_i = ω_{i-1} + z q̇``,
      ``a_{i+1} = a_i + α_i × r + ω_i × (ω_i × r)``, ``v_{i+1} = v_i + ω_i × r``;
    - prismatic: ``a_{i+1} = a_i + α_i × r + ω_i × (ω_i × r) + 2 ż q̇ + z q̈``,
-     ``v_{i+1} = v_i + ω_i × r + z q̇``, ``ω`` and ``α`` unchanged.
+     ``v_{i+1} = v_i + ω_i × r + z q̇``, ``ω`` and ``α`` unchanged;
+   - where ``F_{i+1}`` does not translate, ``r = 0`` exactly (a spherical wrist, a tool at the
+     flange) and only ``ω`` and ``α`` are updated.
+
+   The specialisations drop terms that are exact zeros: the values are the general formulas'
+   bit for bit.
 
 Both public kernels run the same core (:func:`_tool_core`), so their common outputs are equal to
 the last bit; no floating-point contraction or reordering is allowed, so a sample's result does
@@ -56,6 +62,9 @@ def _tool_core(
     zz = np.empty((dof, 3, BLOCK))
     pp = np.empty((dof + 1, 3, BLOCK))
     st = np.empty((12, BLOCK))  # v, ω, a, α
+    same = np.zeros(dof, dtype=np.bool_)  # p_{i+1} = p_i exactly: F_{i+1} does not translate
+    for i in range(dof):
+        same[i] = F[i + 1, 0, 3] == 0.0 and F[i + 1, 1, 3] == 0.0 and F[i + 1, 2, 3] == 0.0
     dh = np.zeros(dof, dtype=np.bool_)
     for i in range(1, dof):
         dh[i] = (F[i, 0, 0] == 1.0 and F[i, 0, 1] == 0.0 and F[i, 0, 2] == 0.0
@@ -134,6 +143,21 @@ def _tool_core(
                 st[r, k] = 0.0
         for i in range(dof):
             isrev = rev[i]
+            if isrev and same[i]:
+                # the next point coincides with this axis' point (r = 0, e.g. a spherical
+                # wrist): only the angular rates change, the cross products with r vanish
+                for k in range(m):
+                    qdi = dqv[i, k]
+                    qddi = ddqv[i, k]
+                    zx, zy, zc = zz[i, 0, k], zz[i, 1, k], zz[i, 2, k]
+                    wx, wy, wz = st[3, k], st[4, k], st[5, k]
+                    st[9, k] += zx * qddi + (wy * zc - wz * zy) * qdi
+                    st[10, k] += zy * qddi + (wz * zx - wx * zc) * qdi
+                    st[11, k] += zc * qddi + (wx * zy - wy * zx) * qdi
+                    st[3, k] = wx + zx * qdi
+                    st[4, k] = wy + zy * qdi
+                    st[5, k] = wz + zc * qdi
+                continue
             for k in range(m):
                 vx, vy, vz = st[0, k], st[1, k], st[2, k]
                 wx, wy, wz = st[3, k], st[4, k], st[5, k]
