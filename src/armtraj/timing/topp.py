@@ -303,10 +303,13 @@ class _Setup:
     def samples(self, pts: FloatArray) -> PathSamples:
         """Path samples at ``pts``, reusing those of earlier solves (refinement keeps most).
 
-        The first request is evaluated in its own order (no copies); later ones look the
-        points up in a sorted cache of everything evaluated so far and evaluate only the new.
+        The first request is evaluated in its own order (no copies). With torque limits, later
+        ones look the points up in a sorted cache of everything evaluated so far and evaluate
+        only the new (inverse dynamics per point is worth it); without, every request is
+        evaluated afresh: the compiled path and tool kernels are cheaper than the lookups and
+        copies (at N = 500 on the paper's line, ~0.2 ms against ~0.6 ms per round).
         """
-        if self._first is None:
+        if self._first is None or "torque" not in self.needs:
             ps = PathSamples(self.path, pts, self.robot)
             for name in self.needs:
                 getattr(ps, name)
