@@ -38,8 +38,9 @@ def _lp_profile(pb, x0, xn, n_poly=0):
     n = pb.delta.size
     nv = 2 * n + 1  # x_0..x_N, u_0..u_{N-1}
     A, b = [], []
+    lin, ell = pb.stage_rows()
     for i in range(n):
-        for a_u, b_x, g in pb.lin[i]:
+        for a_u, b_x, g in lin[i]:
             if not np.isfinite(g):
                 continue
             row = np.zeros(nv)
@@ -47,7 +48,7 @@ def _lp_profile(pb, x0, xn, n_poly=0):
             row[n + 1 + i] = a_u
             A.append(row)
             b.append(g)
-        for pp, pq, qq, a2 in pb.ell[i]:
+        for pp, pq, qq, a2 in ell[i]:
             # outer polygon of the ellipse z' G z <= a2, z = (u, x): tangents at n_poly angles
             G = np.array([[pp, pq], [pq, qq]])
             w, V = np.linalg.eigh(G)

@@ -87,3 +87,24 @@ def test_limits_memo_is_per_object_and_checks_the_robot_each_time() -> None:
     topp._static_of(None, other)
     with pytest.raises(ArmtrajError, match="dof"):
         topp._static_of(puma, other)
+
+
+def test_a_path_with_non_finite_values_is_a_clear_error() -> None:
+    from armtraj.errors import ArmtrajError
+    from armtraj.limits import Limits
+    from armtraj.path.base import JointPath, PathSample
+
+    class Broken(JointPath):
+        dof = 2
+        s_end = 1.0
+
+        def _evaluate(self, s: np.ndarray) -> PathSample:
+            q = np.stack([s, s], axis=1)
+            dq = np.ones_like(q)
+            dq[s > 0.5, 1] = np.nan  # a user path that breaks half way
+            return PathSample(q, dq, np.zeros_like(q))
+
+    lim = Limits(dof=2, joint_velocity=np.ones(2))
+    with pytest.raises(ArmtrajError, match="non-finite") as err:
+        topp.solve_time_optimal(None, Broken(), lim, grid_points=50)
+    assert err.value.field == "path"
