@@ -349,7 +349,7 @@ def tool_velocity_acceleration(
     """Tool-point twist and classical acceleration in the base-reference frame.
 
     ``twist = J(q) q̇`` and ``accel = J(q) q̈ + J̇(q, q̇) q̇``, computed by a forward recursion
-    over the joints, one sample at a time in a compiled Numba loop
+    over the joints, in blocks of samples in a compiled Numba kernel
     (:func:`armtraj.robot._kinematics_nb.tool_state_kernel`);
     :func:`tool_velocity_acceleration_numpy` is the NumPy reference it is tested against.
     Because a path has ``d/ds p(q(s)) = J q'`` and ``d²/ds² p = J q'' + J̇(q, q') q'``, calling
@@ -379,7 +379,9 @@ def tool_state(
     """Tool pose, twist and classical acceleration in one compiled pass.
 
     The same as ``(fk(robot, q), *tool_velocity_acceleration(robot, q, qd, qdd))`` but the
-    chain of joint transforms is formed once per sample.
+    chain of joint transforms is formed once per sample: the twist and acceleration are those
+    of :func:`tool_velocity_acceleration` bit for bit, the pose agrees with :func:`fk` to
+    rounding (a few 1e-16: the two chain the same frames in different factorings).
 
     Args:
         robot: The robot model (base and tool transforms, revolute and prismatic joints).
