@@ -125,7 +125,7 @@ def test_compiled_matches_numpy_reference(robot: Robot) -> None:
     np.testing.assert_allclose(accel, ref_accel, atol=REF_ATOL, rtol=0)
     T, twist2, accel2 = kinematics.tool_state(robot, q, qd, qdd)
     np.testing.assert_allclose(T, kinematics.fk_numpy(robot, q), atol=REF_ATOL, rtol=0)
-    np.testing.assert_allclose(T, kinematics.fk(robot, q), atol=REF_ATOL, rtol=0)
+    np.testing.assert_allclose(T, kinematics.fk(robot, q), atol=1e-14, rtol=0)  # rounding
     np.testing.assert_array_equal(twist2, twist)
     np.testing.assert_array_equal(accel2, accel)
     np.testing.assert_array_equal(T[:, 3], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (300, 4)))

@@ -381,7 +381,7 @@ def tool_state(
     The same as ``(fk(robot, q), *tool_velocity_acceleration(robot, q, qd, qdd))`` but the
     chain of joint transforms is formed once per sample: the twist and acceleration are those
     of :func:`tool_velocity_acceleration` bit for bit, the pose agrees with :func:`fk` to
-    rounding (a few 1e-16: the two chain the same frames in different factorings).
+    rounding (within 1e-14 m, tested: the two chain the same frames in different factorings).
 
     Args:
         robot: The robot model (base and tool transforms, revolute and prismatic joints).
