@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -161,6 +162,16 @@ class Limits:
             tool_angular_speed=self.tool_angular_speed * f,
             tool_angular_acceleration=self.tool_angular_acceleration * f2,
         )
+
+    @cached_property
+    def _derived(self) -> dict[str, Any]:
+        """Data other layers derive from these limits alone, kept with them (private).
+
+        The limits are immutable (read-only array copies), so what is derived from them stays
+        valid for the object's life; the time-optimal solver keeps its constraint set here
+        (``armtraj.timing.topp._static_of``). Not a field: equality and ``replace`` ignore it.
+        """
+        return {}
 
     @property
     def has_torque(self) -> bool:

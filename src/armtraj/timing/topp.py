@@ -193,8 +193,8 @@ class _Problem:
     """One discretised problem: the rows at the grid points and what is needed to use them.
 
     The compiled passes form each stage's rows on the fly from ``lin_g``, ``ell_g``, ``corr``
-    and ``kap`` (:func:`armtraj.timing._topp_kernels.reach_backward_grid`); :attr:`lin` and
-    :attr:`ell` form all of them at once, for the plain-Python reference and the tests.
+    and ``kap`` (:func:`armtraj.timing._topp_kernels.reach_backward_grid`); :meth:`stage_rows`
+    forms all of them at once, for the plain-Python reference and the tests.
     """
 
     grid: FloatArray
@@ -210,18 +210,11 @@ class _Problem:
     kap: FloatArray  # (N,) limit factor per stage, margin included (updated in place)
     x_cap: float
 
-    @property
-    def lin(self) -> FloatArray:
-        """``(N, 2 R + 1, 3)`` linear rows of every stage (:func:`K.stage_rows`)."""
-        return self.stage_rows()[0]
-
-    @property
-    def ell(self) -> FloatArray:
-        """``(N, 2 E, 4)`` ellipse rows of every stage."""
-        return self.stage_rows()[1]
-
     def stage_rows(self) -> tuple[FloatArray, FloatArray]:
-        """Both, formed now from the current factors."""
+        """``lin (N, 2 R + 1, 3)`` and ``ell (N, 2 E, 4)``: the rows of every stage.
+
+        Formed now from the current factors (:func:`armtraj.timing._topp_kernels.stage_rows`).
+        """
         return K.stage_rows(self.lin_g, self.ell_g, self.corr, self.delta, self.kap, self.x_cap)
 
 
@@ -253,15 +246,15 @@ class _Static:
 def _static_of(robot: Robot | None, limits: Limits) -> _Static:
     """:class:`_Static` of ``limits``: what the limits alone fix for one solve.
 
-    Kept on the :class:`Limits` object itself, which is immutable (its arrays are read-only
-    copies), so that planning many paths under the same limits builds it once; there is no
-    module-level cache (the library keeps no global state). The checks that involve the robot
-    run on every call.
+    Kept in the :class:`Limits` object's store of derived data (``Limits._derived``; the
+    limits are immutable), so that planning many paths under the same limits builds it once;
+    there is no module-level cache (the library keeps no global state). The checks that
+    involve the robot run on every call.
     """
     if robot is not None and robot.dof != limits.dof:
         build_constraints(robot, limits)  # raises the dof mismatch
-    key = "_topp_static" if robot is not None else "_topp_static_no_robot"
-    memo = limits.__dict__.get(key)
+    key = "topp_static" if robot is not None else "topp_static_no_robot"
+    memo = limits._derived.get(key)
     if isinstance(memo, _Static):
         return memo
     cons = build_constraints(robot, limits)
@@ -274,7 +267,7 @@ def _static_of(robot: Robot | None, limits: Limits) -> _Static:
     offsets.setflags(write=False)
     st = _Static(tuple(cons), tuple(n for c in cons for n in c.names), offsets, needs,
                  _simple_check(cons))
-    limits.__dict__[key] = st
+    limits._derived[key] = st
     return st
 
 
@@ -313,7 +306,8 @@ class _Setup:
             ps = PathSamples(self.path, pts, self.robot)
             for name in self.needs:
                 getattr(ps, name)
-            self._first = ps
+            if "torque" in self.needs:
+                self._first = ps
             return ps
         cache = self._cache
         if cache is None:
@@ -723,8 +717,7 @@ def solve_time_optimal(
         )
         n_relin += int(relin)
         split = np.zeros(grid.size - 1, dtype=bool)
-        delta = np.diff(grid)
-        splittable = delta > _MIN_DELTA * path.s_end
+        splittable = pb.delta > _MIN_DELTA * path.s_end  # pb is the problem of this grid
         if bad.any():
             excess = worst - 1.0
             split = bad & (excess > TOPP_SPLIT_RTOL) & splittable
@@ -837,7 +830,8 @@ def _non_monotone(pb: _Problem, x: FloatArray, u: FloatArray) -> np.ndarray:
     bound binds; there the greedy profile can lose a little time against the discrete optimum
     (the loss vanishes with Δ). Used by the tests to locate such stages.
     """
-    a, b, g = pb.lin[..., 0], pb.lin[..., 1], pb.lin[..., 2]
+    lin, _ = pb.stage_rows()
+    a, b, g = lin[..., 0], lin[..., 1], lin[..., 2]
     with np.errstate(divide="ignore", invalid="ignore"):
         U = np.where(a > 0, (g - b * x[:-1, None]) / a, np.inf)
     k = np.argmin(U, axis=1)
