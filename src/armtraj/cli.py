@@ -109,7 +109,7 @@ def _plan(program_path: str, bar: ProgressBar) -> tuple[Any, list[Any]]:
 
 def cmd_plan(args: argparse.Namespace) -> int:
     """``armtraj plan PROGRAM -o DIR``."""
-    from armtraj.report.files import atomic_output_dir
+    from armtraj.report.output_dir import atomic_output_dir
     from armtraj.report.plan_report import write_plan_outputs
 
     bar = _bar()
@@ -149,7 +149,7 @@ def cmd_check(args: argparse.Namespace) -> int:
 def cmd_simulate(args: argparse.Namespace) -> int:
     """``armtraj simulate PROGRAM --controller NAME -o DIR``."""
     from armtraj.program.simulate import SimulationOptions, simulate_plan, validate_options
-    from armtraj.report.files import atomic_output_dir
+    from armtraj.report.output_dir import atomic_output_dir
     from armtraj.report.plan_report import write_plan_outputs
     from armtraj.report.tracking_report import tracking_outputs
 
@@ -197,7 +197,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
     """``armtraj reproduce -o DIR``: the paper's experiment end to end."""
-    from armtraj.report.files import atomic_output_dir
+    from armtraj.report.output_dir import atomic_output_dir
     from armtraj.report.paper_report import run_paper, write_paper_outputs
 
     bar = _bar()

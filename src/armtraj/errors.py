@@ -11,10 +11,14 @@ from typing import Any
 
 __all__ = [
     "ArmtrajError",
+    "BudgetError",
     "InfeasibleError",
     "JointLimitError",
+    "OutputError",
     "ProgramError",
+    "SimulationError",
     "SingularityError",
+    "UnlimitedMotionError",
     "UnreachableError",
 ]
 
@@ -70,4 +74,34 @@ class ProgramError(ArmtrajError):
 
     Attributes (when known): ``move`` (0-based index), ``field`` (dotted path), ``value``,
     ``expected``, ``line`` (1-based YAML line).
+    """
+
+
+class UnlimitedMotionError(ArmtrajError):
+    """No finite limit shapes (part of) a motion, so its duration would be meaningless.
+
+    Attributes (when known): ``joints`` (1-based joints that move without any velocity or
+    acceleration limit), ``s`` (where along the path), ``move`` (index).
+    """
+
+
+class BudgetError(ArmtrajError):
+    """A request would exceed the memory or time budget; refused before the work starts.
+
+    Attributes: ``cause`` (the input that drives the cost: ``period``, ``duration``, ...),
+    ``estimate_bytes``, ``estimate_seconds``, ``budget_bytes``, ``budget_seconds``.
+    """
+
+
+class SimulationError(ArmtrajError):
+    """A tracking simulation diverged or the physics engine reported a fault.
+
+    Attributes (when known): ``t`` (s, simulated time), ``controller``, ``reason``.
+    """
+
+
+class OutputError(ArmtrajError):
+    """An output folder or file cannot be used (it holds a user's files, or is not writable).
+
+    Attributes: ``path``.
     """

@@ -93,11 +93,16 @@ class Move:
         return self.KIND
 
     @property
+    def number(self) -> int:
+        """The move's number as messages, reports and files show it: counted from 1."""
+        return self.index + 1
+
+    @property
     def label(self) -> str:
         """``"move 3 (lin, line 14)"``: how messages name the move."""
         where = f", line {self.line}" if self.line else ""
         name = f" '{self.name}'" if self.name else ""
-        return f"move {self.index}{name} ({self.kind.value}{where})"
+        return f"move {self.number}{name} ({self.kind.value}{where})"
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -1,25 +1,18 @@
-"""File writers: setpoint CSV, JSON, ROS 2 JointTrajectory YAML, and atomic output folders."""
+"""File writers: setpoint CSV, JSON and ROS 2 JointTrajectory YAML (output folders: ``output_dir``)."""
 
 from __future__ import annotations
 
-import contextlib
 import json
 import math
-import os
-import shutil
-import tempfile
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from armtraj.errors import ArmtrajError
 from armtraj.report.data import MotionData
 from armtraj.spatial.quaternion import matrix_to_quat
 
 __all__ = [
-    "atomic_output_dir",
     "csv_header",
     "jsonable",
     "write_json",
@@ -128,54 +121,3 @@ def write_ros2_trajectory(
     text = "# trajectory_msgs/msg/JointTrajectory (ROS 2), SI units: rad, rad/s, rad/s^2, N*m\n"
     text += yaml.safe_dump(msg, sort_keys=False, default_flow_style=None, width=1000)
     Path(path).write_text(text, "utf-8")
-
-
-@contextlib.contextmanager
-def atomic_output_dir(dest: str | Path) -> Iterator[Path]:
-    """Write a folder's contents into a temporary folder next to it, then rename it into place.
-
-    On success an existing ``dest`` folder is replaced; on any exception the temporary folder is
-    removed and ``dest`` is left as it was, so a failed run leaves no partial output.
-
-    Args:
-        dest: The output folder.
-
-    Yields:
-        The temporary folder to write into.
-
-    Raises:
-        ArmtrajError: ``dest`` exists and is not a folder, or its parent cannot be written.
-    """
-    dest = Path(dest)
-    if dest.exists() and not dest.is_dir():
-        raise ArmtrajError(
-            f"output: {dest} exists and is not a folder", field="output", value=str(dest)
-        )
-    parent = dest.absolute().parent
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.tmp-", dir=parent))
-    except OSError as exc:
-        raise ArmtrajError(
-            f"output: cannot create a folder in {parent}: {exc.strerror or exc}",
-            field="output",
-            value=str(dest),
-        ) from None
-    try:
-        yield tmp
-        os.chmod(tmp, 0o755)
-        if dest.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{dest.name}.old-", dir=parent))
-            old.rmdir()
-            os.replace(dest, old)
-            try:
-                os.replace(tmp, dest)
-            except OSError:
-                os.replace(old, dest)
-                raise
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, dest)
-    finally:
-        if tmp.exists():
-            shutil.rmtree(tmp, ignore_errors=True)
