@@ -359,3 +359,42 @@ def test_simulated_motion_matches_integrated_dynamics(name: str) -> None:
     np.testing.assert_allclose(d.qpos, sol.y[:n, -1], atol=1e-7)
     np.testing.assert_allclose(d.qvel, sol.y[n:, -1], atol=1e-6)
     assert np.abs(sol.y[:n, -1] - q0).max() > 1e-2  # the arm did move
+
+
+@pytest.mark.parametrize(
+    "inertia",
+    [np.zeros(6), [0.0, 2e-3, 2e-3, 0.0, 0.0, 0.0], [1e-3, 1e-3, 2e-3, 0.0, 0.0, 0.0]],
+    ids=["point-mass", "thin-rod", "flat-disc"],
+)
+def test_singular_payload_inertia_is_exact_in_mujoco(inertia: np.ndarray) -> None:
+    """A payload with zero principal moments (point mass, rod) compiles and is exact.
+
+    MuJoCo refuses such a tensor as ``fullinertia``; written by principal axes it is accepted
+    on the welded payload body, and mj_inverse agrees with our dynamics, at build time and after
+    set_payload at run time.
+    """
+    bare = mjcf.mujoco_compatible_robot(armtraj.load_robot("ur5"))
+    pl = Payload(mass=2.0, com=[0.01, -0.02, 0.05], inertia=inertia)
+    heavy = bare.with_payload(pl)
+    assert mjcf.mujoco_compatible_robot(heavy) is heavy  # nothing changed: exact
+    q, qd, qdd = _states(heavy, 21, n=6)
+    m = mjcf.build_model(heavy, friction=False)
+    _assert_mj_inverse_matches(m, mujoco.MjData(m), heavy, q, qd, qdd)
+    m2 = mjcf.build_model(bare, friction=False)
+    mjcf.set_payload(m2, pl)
+    _assert_mj_inverse_matches(m2, mujoco.MjData(m2), heavy, q, qd, qdd)
+
+
+def test_payload_breaking_the_triangle_inequality_is_completed_and_noted() -> None:
+    """A positive semi-definite tensor no rigid body has: smallest moment raised, noted."""
+    bare = mjcf.mujoco_compatible_robot(armtraj.load_robot("ur5"))
+    r = bare.with_payload(Payload(mass=1.0, com=[0, 0, 0.05], inertia=[0.1, 0.01, 0.01, 0, 0, 0]))
+    text = mjcf.robot_to_mjcf(r)
+    assert "<!-- payload: principal inertias" in text
+    fixed = mjcf.mujoco_compatible_robot(r)
+    assert fixed.payload is not None
+    lam = np.linalg.eigvalsh(fixed.payload.inertia)
+    np.testing.assert_allclose(lam, [0.01, 0.09, 0.1], atol=1e-15)
+    q, qd, qdd = _states(r, 5, n=4)
+    m = mjcf.build_model(r, friction=False)
+    _assert_mj_inverse_matches(m, mujoco.MjData(m), fixed, q, qd, qdd)

@@ -28,7 +28,10 @@ from armtraj.robot.model import (
 from armtraj.spatial import make_transform, matrix_to_rpy, rpy_to_matrix
 
 __all__ = [
+    "POINT_PAYLOAD_RADIUS_M",
     "load_robot_yaml",
+    "payload_from_dict",
+    "point_mass_inertia",
     "pose_from_dict",
     "pose_to_dict",
     "robot_from_dict",
@@ -242,15 +245,60 @@ def _joint_from_dict_named(
         raise ArmtrajError(f"{where}: {exc.message}", **details) from None
 
 
+#: Radius of the solid sphere that stands for a payload given without ``inertia``, m. A
+#: "point mass" of mass m at ``com`` gets the inertia ``0.4 m r²`` about every axis (8e-5 kg·m²
+#: for 2 kg): small next to any arm link, but positive-definite, so the MuJoCo plant accepts it
+#: and the plan's dynamics and the plant use the same payload.
+POINT_PAYLOAD_RADIUS_M: float = 0.01
+
+
+def point_mass_inertia(mass: float, radius: float = POINT_PAYLOAD_RADIUS_M) -> np.ndarray:
+    """Inertia of a uniform solid sphere about its centre: ``0.4 m r² I``, ``(3, 3)`` kg·m².
+
+    The default inertia of a payload given without one (:func:`payload_from_dict`).
+
+    Args:
+        mass: kg (>= 0).
+        radius: m (>= 0).
+
+    Raises:
+        ArmtrajError: ``mass`` or ``radius`` negative or not finite.
+    """
+    for name, v in (("mass", mass), ("radius", radius)):
+        if not (math.isfinite(v) and v >= 0):
+            raise ArmtrajError(f"payload {name} must be finite and >= 0, got {v}",
+                               field=name, value=v)  # fmt: skip
+    return 0.4 * float(mass) * float(radius) ** 2 * np.eye(3)
+
+
 def payload_from_dict(d: Any, where: str = "payload") -> Payload:
-    """A :class:`Payload` from ``{mass, com, inertia}`` (kg, m in the flange frame, kg·m²)."""
+    """A :class:`Payload` from ``{mass, com, inertia}`` (kg, m in the flange frame, kg·m²).
+
+    ``inertia`` (``[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`` about the com, or 3 principal values) may be
+    left out: the payload is then a point mass at ``com``, represented as a solid sphere of
+    radius :data:`POINT_PAYLOAD_RADIUS_M` (:func:`point_mass_inertia`), so that it is a valid
+    rigid body for the MuJoCo plant and the planner's dynamics use the same inertia. An
+    ``inertia`` given explicitly (even all zeros) is kept as given.
+
+    Args:
+        d: The mapping.
+        where: Its location, for messages.
+
+    Raises:
+        ArmtrajError: Not a mapping, unknown keys, or invalid values.
+    """
     if not isinstance(d, dict):
         raise ArmtrajError(f"{where} must be a mapping {{mass, com, inertia}}", field=where)
     _reject_unknown(d, {"mass", "com", "inertia"}, where)
+    mass = _num(d, "mass", where, 0.0) or 0.0
+    if d.get("inertia") is None:
+        inertia = point_mass_inertia(mass) if math.isfinite(mass) and mass >= 0 else np.zeros(3)
+    else:
+        inertia = np.asarray(d["inertia"], dtype=float)
     return Payload(
-        mass=_num(d, "mass", where, 0.0) or 0.0,
+        mass=mass,
         com=_vector(d.get("com", [0.0, 0.0, 0.0]), 3, f"{where}.com"),
-        inertia=np.asarray(d.get("inertia", [0.0] * 6), dtype=float),
+        inertia=inertia,
     )
 
 

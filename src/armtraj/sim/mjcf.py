@@ -75,6 +75,7 @@ __all__ = [
     "link_body",
     "mujoco_compatible_robot",
     "mujoco_inertials",
+    "payload_principal_inertia",
     "robot_to_mjcf",
     "set_payload",
     "write_mjcf",
@@ -251,6 +252,37 @@ def mujoco_inertials(robot: Robot) -> list[tuple[LinkInertia, str | None]]:
     return out
 
 
+def payload_principal_inertia(payload: Payload) -> tuple[FloatArray, FloatArray, str | None]:
+    """The payload's principal moments and axes as the MuJoCo plant gets them.
+
+    The payload body is welded to the flange, so MuJoCo accepts zero principal moments there
+    (an exact point mass or a thin rod); it still needs the triangle inequality of a rigid
+    body. A payload whose moments break it (a tensor no rigid body has) gets its smallest
+    moment raised until it holds, as the links do, and a note says so.
+
+    Args:
+        payload: The payload (inertia about its com, flange axes, kg·m²).
+
+    Returns:
+        ``(moments (3,) kg·m² ascending, >= 0; axes (3, 3) rotation whose columns are the
+        principal axes in the flange frame; note or None)``.
+    """
+    lam, V = np.linalg.eigh(0.5 * (np.asarray(payload.inertia, float) + np.asarray(
+        payload.inertia, float).T))  # fmt: skip
+    if np.linalg.det(V) < 0:
+        V[:, 0] = -V[:, 0]
+    lam = np.maximum(lam, 0.0)
+    tol = 1e-12 * max(float(lam[2]), 1.0)
+    note = None
+    if float(lam[0] + lam[1]) < float(lam[2]) - tol:
+        new = lam.copy()
+        new[0] = float(lam[2] - lam[1])
+        note = (f"payload: principal inertias {_vec(lam)} -> {_vec(new)} (no rigid body has "
+                "moments that break the triangle inequality; MuJoCo refuses them)")  # fmt: skip
+        lam = new
+    return lam, V, note
+
+
 def mujoco_compatible_robot(robot: Robot) -> Robot:
     """The robot with exactly the link inertials of its generated MuJoCo model.
 
@@ -264,12 +296,20 @@ def mujoco_compatible_robot(robot: Robot) -> Robot:
         robot: The robot model.
 
     Returns:
-        ``robot`` itself when nothing changes, else a copy with the adjusted links.
+        ``robot`` itself when nothing changes, else a copy with the adjusted links (and payload,
+        see :func:`payload_principal_inertia`).
     """
     fixed = mujoco_inertials(robot)
-    if all(note is None for _, note in fixed):
-        return robot
-    return robot.replace(links=tuple(link for link, _ in fixed))
+    out = robot
+    if any(note is not None for _, note in fixed):
+        out = out.replace(links=tuple(link for link, _ in fixed))
+    pl = robot.payload
+    if pl is not None and pl.mass > 0:
+        lam, V, note = payload_principal_inertia(pl)
+        if note is not None:
+            inertia = V @ np.diag(lam) @ V.T
+            out = out.with_payload(Payload(mass=pl.mass, com=pl.com, inertia=inertia))
+    return out
 
 
 def _joint_transform_at_zero(j: Joint) -> FloatArray:
@@ -404,7 +444,14 @@ def robot_to_mjcf(
     if pl is None or pl.mass == 0.0:
         emit(depth + 1, _inertial_xml(0.0, np.zeros(3), np.zeros((3, 3))))
     else:
-        emit(depth + 1, _inertial_xml(pl.mass, np.asarray(pl.com), np.asarray(pl.inertia)))
+        lam, V, note = payload_principal_inertia(pl)
+        if note is not None:
+            notes.append(note)
+        if float(lam[0]) > MJCF_MIN_INERTIA and note is None:
+            emit(depth + 1, _inertial_xml(pl.mass, np.asarray(pl.com), np.asarray(pl.inertia)))
+        else:  # principal axes: MuJoCo accepts zero moments (a point mass) in this form only
+            emit(depth + 1, f'<inertial pos="{_vec(pl.com)}" mass="{_f(pl.mass)}" '
+                            f'diaginertia="{_vec(lam)}" xyaxes="{_vec(V[:, 0])} {_vec(V[:, 1])}"/>')
     emit(depth, "</body>")
     for _ in range(robot.dof):
         depth -= 1
@@ -506,15 +553,13 @@ def set_payload(model: mujoco.MjModel, payload: Payload | None) -> None:
         model.body_iquat[bid] = (1.0, 0.0, 0.0, 0.0)
         model.body_inertia[bid] = 0.0
         return
-    lam, V = np.linalg.eigh(np.asarray(payload.inertia, dtype=float))
-    if np.linalg.det(V) < 0:
-        V[:, 0] = -V[:, 0]
+    lam, V, _ = payload_principal_inertia(payload)
     quat = np.empty(4)
     mujoco.mju_mat2Quat(quat, np.ascontiguousarray(V).ravel())
     model.body_mass[bid] = payload.mass
     model.body_ipos[bid] = np.asarray(payload.com, dtype=float)
     model.body_iquat[bid] = quat
-    model.body_inertia[bid] = np.maximum(lam, 0.0)
+    model.body_inertia[bid] = lam
     # the compiler marked the empty payload's inertial frame as the body frame; with the new
     # com/axes MuJoCo must compose body_ipos/body_iquat again
     model.body_sameframe[bid] = mujoco.mjtSameFrame.mjSAMEFRAME_NONE

@@ -55,9 +55,14 @@ __all__ = [
 
 def _plant_notes(robot: Robot) -> list[str]:
     """Where the MuJoCo plant's link inertials differ from ``robot`` (MuJoCo's validity rules)."""
-    from armtraj.sim.mjcf import mujoco_inertials
+    from armtraj.sim.mjcf import mujoco_inertials, payload_principal_inertia
 
-    return [note for _, note in mujoco_inertials(robot) if note is not None]
+    notes = [note for _, note in mujoco_inertials(robot) if note is not None]
+    if robot.payload is not None and robot.payload.mass > 0:
+        note = payload_principal_inertia(robot.payload)[2]
+        if note is not None:
+            notes.append(note)
+    return notes
 
 
 def simulate(
