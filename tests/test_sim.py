@@ -244,7 +244,8 @@ def test_metrics_on_synthetic_data(puma):
     assert m["realtime_factor"] == pytest.approx(1.0 / 0.01)
     assert m["passed"] == (m["max_position_error_m"] <= G_P and m["max_velocity_error_m_s"] <= G_V)
     tight = _result(puma, t, q, qd, q_ref, qd_ref, tau, sat).metrics(g_p=1e-5, g_v=1.0)
-    assert not tight["position_ok"] and tight["velocity_ok"] and not tight["passed"]
+    assert not tight["within_g_p"] and tight["within_g_v"] and not tight["passed"]
+    assert tight["verdict"] == "FAIL" and m["verdict"] == ("PASS" if m["passed"] else "FAIL")
 
 
 def test_orientation_error_angle():

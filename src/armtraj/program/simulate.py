@@ -4,27 +4,47 @@ This module only composes the control and sim layers: :func:`controller_by_name`
 the controllers of :mod:`armtraj.control` by its ``name``, and :func:`simulate_plan` builds the
 disturbances the user asked for and calls :func:`armtraj.sim.simulate.simulate` with the plan's
 trajectory as the reference and the program's period as the setpoint period.
+
+The defaults are those of the README's tracking table (:func:`armtraj.sim.simulate.
+paper_tracking_scenario`): feedback bandwidth :data:`~armtraj.sim.simulate.SCENARIO_BANDWIDTH_HZ`
+(25 Hz) with the PID at the same loop crossover, gains tuned at the start of the motion, the
+start held for :data:`~armtraj.sim.simulate.SCENARIO_HOLD_TIME_S` before the motion and the
+run continued :data:`~armtraj.sim.simulate.SCENARIO_SETTLE_TIME_S` after it.
 """
 
 from __future__ import annotations
 
 import difflib
+import logging
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from armtraj.errors import ArmtrajError
+import numpy as np
+
+from armtraj._typing import ArrayLike
+from armtraj.budget import Budget
+from armtraj.errors import ArmtrajError, SimulationError
 from armtraj.program.plan import Plan, Progress
 from armtraj.robot.model import Robot
+from armtraj.sim.simulate import (
+    SCENARIO_BANDWIDTH_HZ,
+    SCENARIO_HOLD_TIME_S,
+    SCENARIO_SETTLE_TIME_S,
+)
 
 __all__ = [
     "SimulationOptions",
+    "controller_bandwidth",
     "controller_by_name",
     "controller_names",
     "simulate_plan",
     "validate_options",
+    "verdict",
 ]
+
+_log = logging.getLogger(__name__)
 
 
 def _controller_classes() -> dict[str, type]:
@@ -49,17 +69,46 @@ def controller_names() -> list[str]:
     return sorted(_controller_classes())
 
 
-def controller_by_name(name: str, robot: Robot, *, bandwidth_hz: float | None = None) -> Any:
+def controller_bandwidth(name: str, bandwidth_hz: float) -> float:
+    """The natural frequency a controller is tuned to for a feedback bandwidth, Hz.
+
+    ``bandwidth_hz`` is the closed-loop natural frequency of the PD-type loops (computed
+    torque, PD + gravity, adaptive, sliding mode). The PID is tuned to
+    :func:`~armtraj.control.tuning.equivalent_pid_bandwidth` of it (0.673 × at ζ = 1) so that
+    its loop crosses over at the same frequency, as in the README's tracking table (25 Hz, PID
+    16.84 Hz).
+
+    Args:
+        name: Controller name.
+        bandwidth_hz: Feedback bandwidth, Hz (> 0).
+    """
+    from armtraj.control.tuning import equivalent_pid_bandwidth
+
+    return equivalent_pid_bandwidth(bandwidth_hz) if name == "pid" else float(bandwidth_hz)
+
+
+def controller_by_name(
+    name: str,
+    robot: Robot,
+    *,
+    bandwidth_hz: float | None = None,
+    q_tune: ArrayLike | None = None,
+) -> Any:
     """A controller of :mod:`armtraj.control` built on the nominal robot with its default tuning.
 
     Args:
         name: The controller's ``name`` (``"pid"``, ``"computed_torque"``, ...).
         robot: The nominal model the controller is given.
-        bandwidth_hz: Closed-loop bandwidth the controller is tuned to, Hz (default: its own).
+        bandwidth_hz: Natural frequency the controller is tuned to, Hz (default: its own; no
+            crossover matching here, see :func:`controller_bandwidth`).
+        q_tune: ``(dof,)`` configuration at which gains that depend on the inertia are tuned,
+            rad (default: the controller's own); ignored by controllers without such gains.
 
     Raises:
         ArmtrajError: Unknown name (the message lists the known ones and suggests the nearest).
     """
+    import inspect
+
     classes = _controller_classes()
     if name not in classes:
         near = difflib.get_close_matches(name, list(classes), n=1, cutoff=0.5)
@@ -70,8 +119,15 @@ def controller_by_name(name: str, robot: Robot, *, bandwidth_hz: float | None = 
             field="controller",
             value=name,
         )
-    kwargs = {} if bandwidth_hz is None else {"bandwidth_hz": bandwidth_hz}
-    return classes[name](robot, **kwargs)
+    cls = classes[name]
+    kwargs: dict[str, Any] = {} if bandwidth_hz is None else {"bandwidth_hz": bandwidth_hz}
+    if q_tune is not None and "q_tune" in inspect.signature(cls).parameters:
+        kwargs["q_tune"] = q_tune
+    controller = cls(robot, **kwargs)
+    _log.info("controller %s tuned on %s at %s Hz: %s", name, robot.name,
+              "its default" if bandwidth_hz is None else f"{bandwidth_hz:.4g}",
+              controller.gains())  # fmt: skip
+    return controller
 
 
 @dataclass(frozen=True)
@@ -85,12 +141,20 @@ class SimulationOptions:
         load_change_time: When that load is attached, s (default 0: from the start).
         friction: Unmodelled extra friction, as a multiple of the robot's own drive friction.
         tool_force: ``(3,)`` constant force on the tool in the base frame, N, or ``None``.
+        tool_force_time: When that force starts (a step), s (default 0: from the start).
         noise: Standard deviation of white joint torque noise, N·m (0: none).
         seed: Seed of the noise.
         rate: Servo rate, Hz.
         interpolation: ``"exact"``, ``"cubic"`` or ``"quintic"``: how the servo reference is
             formed from the setpoints.
-        bandwidth_hz: Controller bandwidth, Hz (default the controller's).
+        bandwidth_hz: Feedback bandwidth, Hz: the natural frequency of the PD-type loops, with
+            the PID at the same loop crossover (:func:`controller_bandwidth`). Default
+            :data:`~armtraj.sim.simulate.SCENARIO_BANDWIDTH_HZ` (25 Hz, the README's tracking
+            table); ``None`` means the same.
+        hold_time: Time the start is held, drives enabled, before the motion (not recorded), s
+            (default :data:`~armtraj.sim.simulate.SCENARIO_HOLD_TIME_S`).
+        settle_time: Time simulated after the end of the motion, s (default
+            :data:`~armtraj.sim.simulate.SCENARIO_SETTLE_TIME_S`).
     """
 
     controller: str
@@ -102,7 +166,15 @@ class SimulationOptions:
     seed: int = 0
     rate: float = 1000.0
     interpolation: str = "cubic"
-    bandwidth_hz: float | None = None
+    bandwidth_hz: float | None = SCENARIO_BANDWIDTH_HZ
+    tool_force_time: float = 0.0
+    hold_time: float = SCENARIO_HOLD_TIME_S
+    settle_time: float = SCENARIO_SETTLE_TIME_S
+
+    @property
+    def bandwidth(self) -> float:
+        """The feedback bandwidth in effect, Hz (``bandwidth_hz`` or the default)."""
+        return SCENARIO_BANDWIDTH_HZ if self.bandwidth_hz is None else float(self.bandwidth_hz)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready mapping."""
@@ -112,11 +184,15 @@ class SimulationOptions:
             "load_change_time_s": self.load_change_time,
             "friction_factor": self.friction,
             "tool_force_n": None if self.tool_force is None else list(self.tool_force),
+            "tool_force_time_s": self.tool_force_time,
             "torque_noise_std_nm": self.noise,
             "seed": self.seed,
             "rate_hz": self.rate,
             "interpolation": self.interpolation,
-            "bandwidth_hz": self.bandwidth_hz,
+            "bandwidth_hz": self.bandwidth,
+            "controller_bandwidth_hz": controller_bandwidth(self.controller, self.bandwidth),
+            "hold_time_s": self.hold_time,
+            "settle_time_s": self.settle_time,
         }
 
 
@@ -135,10 +211,12 @@ def _interpolation(name: str) -> Any:
 
 
 def validate_options(options: SimulationOptions) -> None:
-    """Check what can be checked before planning: the controller and interpolation names.
+    """Check what can be checked before planning: names, times, rates and the bandwidth.
 
     Raises:
-        ArmtrajError: Unknown controller or interpolation, or a load-change time without a load.
+        ArmtrajError: Unknown controller or interpolation, a load-change time without a load, a
+            force time without a force, or a time, rate or bandwidth that is not a finite
+            number in range.
     """
     if options.controller not in _controller_classes():
         controller_by_name(options.controller, None)  # type: ignore[arg-type]  # raises
@@ -148,24 +226,64 @@ def validate_options(options: SimulationOptions) -> None:
             "--load-change-time needs --payload-mass (the load that is attached)",
             field="load_change_time",
         )
+    if options.tool_force_time and options.tool_force is None:
+        raise ArmtrajError("--force-time needs --tool-force (the force that starts then)",
+                           field="tool_force_time")  # fmt: skip
+    if not (math.isfinite(options.rate) and options.rate > 0):
+        raise ArmtrajError(f"--rate must be > 0 Hz, got {options.rate}", field="rate",
+                           value=options.rate)  # fmt: skip
+    bw = options.bandwidth
+    if not (math.isfinite(bw) and bw > 0):
+        raise ArmtrajError(f"--bandwidth must be > 0 Hz, got {bw}", field="bandwidth", value=bw)
+    for key, flag in (("hold_time", "--hold-time"), ("settle_time", "--settle-time"),
+                      ("tool_force_time", "--force-time")):  # fmt: skip
+        v = float(getattr(options, key))
+        if not (math.isfinite(v) and v >= 0):
+            raise ArmtrajError(f"{flag} must be >= 0 s, got {v}", field=key, value=v)
+
+
+def verdict(metrics: dict[str, Any]) -> str:
+    """``"PASS"`` when a run's metrics are within g_p and g_v, else ``"FAIL"``.
+
+    Args:
+        metrics: :meth:`~armtraj.sim.metrics.TrackingResult.metrics` (its ``passed``).
+    """
+    return "PASS" if metrics["passed"] else "FAIL"
 
 
 def simulate_plan(
-    plan: Plan, options: SimulationOptions, *, progress: Progress | None = None
+    plan: Plan,
+    options: SimulationOptions,
+    *,
+    progress: Progress | None = None,
+    budget: Budget | None = None,
 ) -> Any:
     """Track the plan's trajectory with a controller on the MuJoCo plant.
+
+    The controller is tuned on the plan's robot (with the program's payload) at the start of
+    the motion, to :func:`controller_bandwidth` of ``options.bandwidth``. A run that MuJoCo
+    reports as unstable, or whose state becomes non-finite, raises
+    :class:`~armtraj.errors.SimulationError`; one that stays valid but loses the reference has
+    ``diverged`` in its metrics (tool error beyond
+    :data:`~armtraj.sim.metrics.DIVERGENCE_FACTOR` × g_p) and the verdict ``FAIL``.
 
     Args:
         plan: The planned program (its robot, with the program's payload, is the nominal model).
         options: Controller, disturbances and servo settings.
-        progress: Called with (fraction, label) at the start and the end.
+        progress: Called with (fraction, label) at the start, at least every second of wall
+            time while the servo loop runs, and at the end.
+        budget: Memory and time budget, checked before the simulation allocates (default
+            ``Budget()``).
 
     Returns:
         The :class:`~armtraj.sim.metrics.TrackingResult`.
 
     Raises:
-        ArmtrajError: Unknown controller or interpolation, a load change after the motion, or
-            an option the simulation rejects.
+        ArmtrajError: Unknown controller or interpolation, a load change or force after the
+            motion, or an option the simulation rejects.
+        BudgetError: The simulation would exceed the budget (cause ``duration`` or ``rate``).
+        SimulationError: The run diverged (the message names the time, the controller, the
+            bandwidth and the reason).
     """
     from armtraj.sim.disturbances import (
         JointTorqueNoise,
@@ -174,43 +292,55 @@ def simulate_plan(
         UnmodelledFriction,
         WrenchProfile,
     )
-    from armtraj.sim.simulate import scenario_payload, simulate
+    from armtraj.sim.simulate import scenario_payload, simulate, simulation_budget
 
     validate_options(options)
     robot = plan.robot
     interp = _interpolation(options.interpolation)
-    controller = controller_by_name(options.controller, robot, bandwidth_hz=options.bandwidth_hz)
+    total = options.hold_time + plan.duration + options.settle_time
+    simulation_budget(Budget() if budget is None else budget, duration=total,
+                      rate_hz=options.rate, dof=robot.dof)  # fmt: skip
+    for key, flag in (("load_change_time", "--load-change-time"),
+                      ("tool_force_time", "--force-time")):  # fmt: skip
+        t_event = getattr(options, key)
+        if t_event is not None and t_event > plan.duration:
+            raise ArmtrajError(
+                f"{flag} {t_event} s is after the end of the motion ({plan.duration:.6g} s)",
+                field=key,
+                value=t_event,
+            )
     disturbances: list[Any] = []
     if options.payload_mass is not None and options.payload_mass > 0:
         t_load = 0.0 if options.load_change_time is None else float(options.load_change_time)
-        if t_load > plan.duration:
-            raise ArmtrajError(
-                f"--load-change-time {t_load} s is after the end of the motion "
-                f"({plan.duration:.6g} s)",
-                field="load_change_time",
-                value=t_load,
-            )
         disturbances.append(PayloadChange(t_load, scenario_payload(options.payload_mass)))
     if options.friction > 0:
         disturbances.append(UnmodelledFriction.scaled(robot, options.friction))
     if options.tool_force is not None and any(f != 0 for f in options.tool_force):
-        disturbances.append(ToolWrench(force=tuple(options.tool_force), profile=WrenchProfile.STEP))
+        disturbances.append(ToolWrench(force=tuple(options.tool_force), profile=WrenchProfile.STEP,
+                                       start=float(options.tool_force_time)))  # fmt: skip
     if options.noise > 0:
         disturbances.append(JointTorqueNoise(std=options.noise))
-    if not (math.isfinite(options.rate) and options.rate > 0):
-        raise ArmtrajError(f"--rate must be > 0 Hz, got {options.rate}", field="rate")
-    if progress is not None:
-        progress(0.0, f"simulating {plan.duration:.3g} s with {options.controller}")
-    result = simulate(
-        robot,
-        plan.trajectory,
-        controller,
-        disturbances=disturbances,
-        rate_hz=options.rate,
-        setpoint_period=plan.program.period,
-        interpolation=interp,
-        seed=options.seed,
-    )
-    if progress is not None:
-        progress(1.0, "simulated")
+    q_start = np.asarray(plan.trajectory.sample(0.0).q, dtype=float).reshape(-1, robot.dof)[0]
+    bw = controller_bandwidth(options.controller, options.bandwidth)
+    controller = controller_by_name(options.controller, robot, bandwidth_hz=bw, q_tune=q_start)
+    try:
+        result = simulate(
+            robot,
+            plan.trajectory,
+            controller,
+            disturbances=disturbances,
+            rate_hz=options.rate,
+            setpoint_period=plan.program.period,
+            interpolation=interp,
+            seed=options.seed,
+            hold_time=options.hold_time,
+            settle_time=options.settle_time,
+            budget=budget,
+            progress=progress,
+        )
+    except SimulationError as exc:
+        raise SimulationError(
+            f"{exc.message} (--bandwidth {options.bandwidth:g} Hz, --rate {options.rate:g} Hz)",
+            **exc.details,
+        ) from None
     return result

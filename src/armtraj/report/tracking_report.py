@@ -21,9 +21,9 @@ _ROWS = (
     ("max_joint_error_rad", "largest joint error [rad]"),
     ("peak_torque_nm", "peak torque [N·m]"),
     ("saturation_time_s", "time at a torque limit [s]"),
-    ("position_ok", "position error within g_p"),
-    ("velocity_ok", "velocity error within g_v"),
-    ("passed", "passed"),
+    ("within_g_p", "position error within g_p"),
+    ("within_g_v", "velocity error within g_v"),
+    ("verdict", "verdict (PASS: within g_p and g_v)"),
 )
 
 
@@ -55,8 +55,10 @@ def tracking_table(metrics: Mapping[str, Mapping[str, Any]]) -> Table:
     rows, status = [], []
     for key, label in _ROWS:
         rows.append([label] + [metrics[n].get(key) for n in names])
-        if key in ("position_ok", "velocity_ok", "passed"):
+        if key in ("within_g_p", "within_g_v"):
             status.append("ok" if all(metrics[n].get(key) for n in names) else "bad")
+        elif key == "verdict":
+            status.append("ok" if all(metrics[n].get("passed") for n in names) else "bad")
         else:
             status.append("")
     return Table(header=["metric"] + names, rows=rows, caption="Tracking metrics", status=status)
@@ -69,6 +71,7 @@ def tracking_outputs(
     g_p: float,
     g_v: float,
     options: Mapping[str, Any],
+    plots: bool = True,
 ) -> tuple[list[Section], dict[str, Any]]:
     """Write tracking.json and plots/tracking_<controller>.png; return report sections.
 
@@ -78,6 +81,7 @@ def tracking_outputs(
         g_p: Position pass threshold, m.
         g_v: Velocity pass threshold, m/s.
         options: The simulation options, for the report.
+        plots: Draw and write the figures (``False``: tracking.json and the tables only).
 
     Returns:
         The report sections, and ``{controller: metrics}`` as written to tracking.json.
@@ -87,12 +91,12 @@ def tracking_outputs(
     out = Path(out)
     doc = write_tracking_json(dict(results), out / "tracking.json", g_p=g_p, g_v=g_v)
     per: dict[str, Any] = doc["controllers"]
-    plots = out / "plots"
-    plots.mkdir(exist_ok=True)
     images = []
-    for name, res in results.items():
+    for name, res in results.items() if plots else ():
+        folder = out / "plots"
+        folder.mkdir(exist_ok=True)
         fig = tracking_figure(res, g_p=g_p, g_v=g_v)
-        path = plots / f"tracking_{name}.png"
+        path = folder / f"tracking_{name}.png"
         save_png(fig, path)
         images.append(
             Image(

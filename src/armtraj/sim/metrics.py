@@ -9,9 +9,12 @@ state ``(q, qd)`` (not the encoder reading) against the exact reference ``(q_ref
 - joint error ``q_ref − q``: max of ``|e|`` and RMS over all samples and joints (rad);
 - torque: peak ``|τ|``, RMS over all samples and joints (N·m), and the time during which at
   least one joint was saturated (s);
-- pass when the maximum position error is within ``g_p`` and the maximum velocity error within
-  ``g_v`` (the paper's error factors, :data:`~armtraj.tolerances.G_P` = 0.0025 m and
-  :data:`~armtraj.tolerances.G_V` = 0.01 m/s by default).
+- the verdict: ``within_g_p`` and ``within_g_v``; ``passed`` (and ``verdict`` ``"PASS"``) when
+  the maximum position error is within ``g_p`` and the maximum velocity error within ``g_v``
+  (the paper's error factors, :data:`~armtraj.tolerances.G_P` = 0.0025 m and
+  :data:`~armtraj.tolerances.G_V` = 0.01 m/s by default); ``diverged`` when the position error
+  goes beyond :data:`DIVERGENCE_FACTOR` × g_p (the controller lost the reference; a run whose
+  physics is invalid is a :class:`~armtraj.errors.SimulationError` of the servo loop instead).
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ from armtraj.robot.model import Robot
 from armtraj.tolerances import G_P, G_V
 
 __all__ = [
+    "DIVERGENCE_FACTOR",
     "TrackingResult",
     "orientation_error",
     "tool_errors",
@@ -40,6 +44,12 @@ __all__ = [
     "tracking_table",
     "write_tracking_json",
 ]
+
+
+#: A run whose largest tool position error exceeds this many times g_p has *diverged*: the
+#: controller lost the reference (100 × the default g_p = 0.25 m). Such a run always fails
+#: (the bound is beyond g_p); the metrics say so with ``diverged`` and ``divergence``.
+DIVERGENCE_FACTOR: float = 100.0
 
 
 def orientation_error(R_ref: FloatArray, R: FloatArray) -> FloatArray:
@@ -114,9 +124,11 @@ def tracking_metrics(
         A JSON-ready dict: ``max_position_error_m``, ``max_position_error_mm``,
         ``max_velocity_error_m_s``, ``max_orientation_error_rad``, ``rms_joint_error_rad``,
         ``max_joint_error_rad``, per-joint lists ``*_per_joint``, ``peak_torque_nm``,
-        ``rms_torque_nm``, ``saturation_time_s``, ``g_p_m``, ``g_v_m_s``, ``position_ok``,
-        ``velocity_ok``, ``passed``, ``time_of_max_position_error_s``,
-        ``time_of_max_velocity_error_s``.
+        ``rms_torque_nm``, ``saturation_time_s``, ``g_p_m``, ``g_v_m_s``, ``within_g_p``
+        (max position error <= g_p), ``within_g_v`` (max velocity error <= g_v), ``passed``
+        (both), ``verdict`` (``"PASS"`` or ``"FAIL"``), ``diverged`` (max position error beyond
+        ``divergence_bound_m`` = :data:`DIVERGENCE_FACTOR` × g_p) with ``divergence`` (why, or
+        ``""``), ``time_of_max_position_error_s``, ``time_of_max_velocity_error_s``.
 
     Raises:
         ArmtrajError: Shapes disagree, fewer than two samples, or thresholds not > 0.
@@ -161,9 +173,20 @@ def tracking_metrics(
         "g_p_m": float(g_p),
         "g_v_m_s": float(g_v),
     }
-    out["position_ok"] = bool(out["max_position_error_m"] <= g_p)
-    out["velocity_ok"] = bool(out["max_velocity_error_m_s"] <= g_v)
-    out["passed"] = out["position_ok"] and out["velocity_ok"]
+    out["within_g_p"] = bool(out["max_position_error_m"] <= g_p)
+    out["within_g_v"] = bool(out["max_velocity_error_m_s"] <= g_v)
+    out["passed"] = out["within_g_p"] and out["within_g_v"]
+    out["verdict"] = "PASS" if out["passed"] else "FAIL"
+    bound = DIVERGENCE_FACTOR * g_p
+    out["divergence_bound_m"] = float(bound)
+    out["diverged"] = not bool(out["max_position_error_m"] <= bound)
+    out["divergence"] = (
+        f"the tool position error reaches {out['max_position_error_m']:.4g} m at t = "
+        f"{out['time_of_max_position_error_s']:.4g} s, beyond {DIVERGENCE_FACTOR:g} g_p = "
+        f"{bound:.4g} m: the controller lost the reference"
+        if out["diverged"]
+        else ""
+    )
     return out
 
 
@@ -338,7 +361,7 @@ def tracking_table(
     for name, r in results.items():
         m = r.metrics(g_p=g_p, g_v=g_v)
         rt = m["realtime_factor"]
-        missed = [k for k in ("position", "velocity") if not m[f"{k}_ok"]]
+        missed = [k for k, g in (("position", "g_p"), ("velocity", "g_v")) if not m[f"within_{g}"]]
         verdict = "yes" if m["passed"] else f"no ({', '.join(missed)})"
         rows.append(
             f"| {name} | {m['max_position_error_mm']:.3f} | {m['max_velocity_error_m_s']:.4f} | "

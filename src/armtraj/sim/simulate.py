@@ -20,17 +20,19 @@ settled before the motion starts); those ticks are not recorded.
 
 from __future__ import annotations
 
+import logging
 import math
 import time as _time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
 
 from armtraj._typing import ArrayLike, FloatArray
+from armtraj.budget import Budget
 from armtraj.control.base import Controller, ReferencePoint
 from armtraj.control.reference import Interpolation, JointReference, Reference, servo_reference
-from armtraj.errors import ArmtrajError
+from armtraj.errors import ArmtrajError, SimulationError
 from armtraj.robot.model import Payload, Robot
 from armtraj.sim.disturbances import (
     Disturbance,
@@ -39,18 +41,44 @@ from armtraj.sim.disturbances import (
     UnmodelledFriction,
     WrenchProfile,
 )
+from armtraj.sim.messages import MujocoWarnings, captured_mujoco_warnings
 from armtraj.sim.metrics import TrackingResult
 from armtraj.sim.mjcf import CoulombModel, Integrator
 from armtraj.sim.plant import Plant, wrench_at_point
 
 __all__ = [
+    "CHECK_INTERVAL_S",
     "PAPER_Q_START",
+    "PROGRESS_INTERVAL_S",
     "SCENARIO_BANDWIDTH_HZ",
+    "SCENARIO_HOLD_TIME_S",
+    "SCENARIO_SETTLE_TIME_S",
+    "SIM_BYTES_PER_TICK",
+    "SIM_SECONDS_PER_STEP",
+    "SIM_SECONDS_PER_TICK",
     "paper_joint_reference",
     "paper_tracking_scenario",
     "scenario_payload",
     "simulate",
+    "simulation_budget",
 ]
+
+_log = logging.getLogger(__name__)
+
+#: Simulated time between two checks of the servo loop for divergence, s (and the finest
+#: granularity of progress reports).
+CHECK_INTERVAL_S: float = 0.05
+#: Wall time between two progress reports of a long simulation, s.
+PROGRESS_INTERVAL_S: float = 1.0
+#: Memory one servo tick of a 6-joint run needs, bytes, from the reference arrays to the
+#: metrics (measured peak 2.3 KiB per tick with tracemalloc, with a margin); it scales with
+#: the number of joints.
+SIM_BYTES_PER_TICK: float = 3072.0
+#: Estimated wall time of one servo tick without its MuJoCo steps, s (the adaptive law on a
+#: loaded 2-core machine; the computed-torque loop takes about 6 µs).
+SIM_SECONDS_PER_TICK: float = 2.0e-5
+#: Estimated wall time of one MuJoCo step of the plant, s (about 4 µs measured for the PUMA).
+SIM_SECONDS_PER_STEP: float = 8.0e-6
 
 
 def _plant_notes(robot: Robot) -> list[str]:
@@ -63,6 +91,72 @@ def _plant_notes(robot: Robot) -> list[str]:
         if note is not None:
             notes.append(note)
     return notes
+
+
+def simulation_budget(
+    budget: Budget,
+    *,
+    duration: float,
+    rate_hz: float,
+    substeps: int = 1,
+    dof: int = 6,
+) -> float:
+    """Refuse a simulation whose servo ticks would exceed ``budget``; return the tick count.
+
+    The estimate: ``ticks = duration × rate_hz``; memory :data:`SIM_BYTES_PER_TICK` per tick
+    (scaled by ``dof / 6``); time :data:`SIM_SECONDS_PER_TICK` plus
+    :data:`SIM_SECONDS_PER_STEP` per MuJoCo step per tick.
+
+    Args:
+        budget: The budget of the run.
+        duration: Simulated time, hold and settle included, s.
+        rate_hz: Servo rate, Hz.
+        substeps: MuJoCo steps per tick.
+        dof: Number of joints.
+
+    Returns:
+        The estimated number of ticks.
+
+    Raises:
+        BudgetError: The memory or the time estimate exceeds the budget; ``cause`` is
+            ``"rate"`` when the servo rate is above 10 kHz, else ``"duration"``.
+    """
+    ticks = duration * rate_hz
+    cause = "rate" if rate_hz > 10_000.0 else "duration"
+    budget.require(
+        f"a tracking simulation of {duration:.6g} s at a {rate_hz:g} Hz servo rate",
+        ticks,
+        bytes_per_sample=SIM_BYTES_PER_TICK * max(dof, 1) / 6.0,
+        seconds_per_sample=SIM_SECONDS_PER_TICK + SIM_SECONDS_PER_STEP * substeps,
+        cause=cause,
+        hint="lower the servo rate (rate) or simulate a shorter motion",
+    )
+    return ticks
+
+
+def _divergence(
+    warnings: MujocoWarnings,
+    data: Any,
+    blocks: tuple[FloatArray, FloatArray, FloatArray],
+) -> str | None:
+    """Why the last block of ticks is not a valid simulation, or ``None``.
+
+    Args:
+        warnings: MuJoCo's warnings of the run so far.
+        data: The plant's ``MjData`` (its own warning counters).
+        blocks: The block's ``(q, qd, tau)``, each ``(n, dof)``.
+    """
+    n_warn = max(warnings.count, int(np.asarray(data.warning.number).sum()))
+    if n_warn:
+        first = warnings.first or "a warning counted in data.warning"
+        return f"MuJoCo reports an unstable simulation ({n_warn} warning(s); first: {first})"
+    total = sum(float(b.sum()) for b in blocks)
+    if not math.isfinite(total):  # a sum of finite values overflows only when they are huge
+        for name, arr in zip(("joint position", "joint velocity", "torque"), blocks, strict=True):
+            if not np.all(np.isfinite(arr)):
+                return f"the {name} is not finite"
+        return "the state or torque is beyond 1e300"
+    return None
 
 
 def simulate(
@@ -82,8 +176,17 @@ def simulate(
     integrator: Integrator = Integrator.EULER,
     coulomb: CoulombModel = CoulombModel.FRICTIONLOSS,
     plant_torque_limit: ArrayLike | None = None,
+    budget: Budget | None = None,
+    progress: Callable[[float, str], None] | None = None,
 ) -> TrackingResult:
     """Run ``controller`` on a MuJoCo plant along ``reference``.
+
+    Every :data:`CHECK_INTERVAL_S` of simulated time (and at the end) the loop checks that
+    the physics is still valid; a run that is not raises :class:`~armtraj.errors.SimulationError`
+    instead of returning numbers that mean nothing. MuJoCo's warnings go to the logger
+    (:mod:`armtraj.sim.messages`), never to ``MUJOCO_LOG.TXT`` or the console. A run that stays
+    valid but loses the reference is reported by its metrics (``diverged``, a failed verdict;
+    see :func:`~armtraj.sim.metrics.tracking_metrics`).
 
     Args:
         robot: The nominal robot (kinematics for the metrics; the controller carries its own
@@ -104,6 +207,11 @@ def simulate(
             :class:`~armtraj.sim.plant.Plant`).
         plant_torque_limit: Actuator limits of the plant, N·m (default
             ``plant_robot.torque_limit``).
+        budget: Memory and time budget, checked before anything is allocated
+            (:func:`simulation_budget`; default ``Budget()``).
+        progress: Called with ``(fraction of the ticks done, label)`` at the start, at least
+            every :data:`PROGRESS_INTERVAL_S` of wall time (to within one check interval)
+            while the loop runs, and at the end.
 
     Returns:
         The :class:`~armtraj.sim.metrics.TrackingResult` (arrays from ``t = 0``).
@@ -111,6 +219,12 @@ def simulate(
     Raises:
         ArmtrajError: Mismatched joint counts, invalid times, or a disturbance that does not fit
             the plant.
+        BudgetError: The run would exceed the budget (``cause`` ``duration`` or ``rate``).
+        SimulationError: The run diverged: MuJoCo issued a warning (an unstable simulation:
+            non-finite or huge accelerations, after which MuJoCo resets the state; a full
+            constraint buffer; a bad inertia), or the state or torque became non-finite.
+            Carries ``t`` (s, the end of the check interval where it was found),
+            ``controller`` (name), ``reason`` and ``warnings`` (MuJoCo's warning count).
     """
     true = robot if plant_robot is None else plant_robot
     if true.dof != robot.dof or controller.robot.dof != robot.dof:
@@ -126,8 +240,46 @@ def simulate(
     if not (math.isfinite(duration) and duration > 0):
         raise ArmtrajError(f"simulate: reference duration must be > 0 s, got {duration}",
                            field="duration", value=duration)  # fmt: skip
+    if not (math.isfinite(rate_hz) and rate_hz > 0):
+        raise ArmtrajError(f"rate_hz must be > 0, got {rate_hz}", field="rate_hz", value=rate_hz)
+    simulation_budget(Budget() if budget is None else budget,
+                      duration=hold_time + duration + settle_time, rate_hz=rate_hz,
+                      substeps=int(substeps) if substeps >= 1 else 1, dof=robot.dof)  # fmt: skip
+    with captured_mujoco_warnings() as mj_warnings:
+        return _run(robot, true, reference, controller, disturbances=disturbances,
+                    rate_hz=rate_hz, substeps=substeps, setpoint_period=setpoint_period,
+                    interpolation=interpolation, seed=seed, hold_time=hold_time,
+                    settle_time=settle_time, integrator=integrator, coulomb=coulomb,
+                    plant_torque_limit=plant_torque_limit, progress=progress,
+                    mj_warnings=mj_warnings)  # fmt: skip
+
+
+def _run(
+    robot: Robot,
+    true: Robot,
+    reference: Reference,
+    controller: Controller,
+    *,
+    disturbances: Sequence[Disturbance],
+    rate_hz: float,
+    substeps: int,
+    setpoint_period: float,
+    interpolation: Interpolation,
+    seed: int | None,
+    hold_time: float,
+    settle_time: float,
+    integrator: Integrator,
+    coulomb: CoulombModel,
+    plant_torque_limit: ArrayLike | None,
+    progress: Callable[[float, str], None] | None,
+    mj_warnings: MujocoWarnings,
+) -> TrackingResult:
+    """The body of :func:`simulate` (arguments validated, MuJoCo's warnings captured)."""
+    duration = float(reference.duration)
     plant = Plant(true, rate_hz=rate_hz, substeps=substeps, integrator=integrator,
                   coulomb=coulomb, torque_limit=plant_torque_limit)  # fmt: skip
+    _log.debug("plant built: %s, %d joints, %g Hz servo, %d MuJoCo step(s) per tick, %s",
+               true.name, true.dof, plant.rate_hz, plant.substeps, integrator.value)  # fmt: skip
     dt = plant.dt
     n_hold = int(round(hold_time / dt))
     n_run = int(math.floor((duration + settle_time) / dt * (1 + 1e-12))) + 1
@@ -194,33 +346,63 @@ def simulate(
     ev_i, n_ev = 0, len(events)
     t_list = t_all.tolist()
 
-    wall0 = _time.perf_counter()
-    for k in range(N):
-        while ev_i < n_ev and events[ev_i][0] <= k:
-            events[ev_i][1](model)
-            ev_i += 1
-        q = Q[k]
-        qd = QD[k]
-        q[:] = qpos
-        qd[:] = qvel
-        if sensor is not None:
-            q, qd = sensor.measure(q, qd)
-            QM[k] = q
-        tau = torque(t_list[k], q, qd, refs[k], state)
-        if limited:
-            tau, plant_sat = clip(tau)
-            SAT[k] = plant_sat | state.saturated
-        elif track_sat:
-            SAT[k] = state.saturated
-        TAU[k] = tau
-        ctrl[:] = tau
-        if has_joint:
-            qfrc[:] = joint_dist[k]
-        if has_wrench:
-            wrench_at_point(w_out, w_point, w_com, wrench[k])
-        for _ in sub_range:
-            mj_step(model, data)
+    def _ticks(k_from: int, k_to: int) -> None:
+        """Run servo ticks ``k_from .. k_to - 1`` (the hot loop; names bound once above)."""
+        nonlocal ev_i
+        for k in range(k_from, k_to):
+            while ev_i < n_ev and events[ev_i][0] <= k:
+                events[ev_i][1](model)
+                ev_i += 1
+            q = Q[k]
+            qd = QD[k]
+            q[:] = qpos
+            qd[:] = qvel
+            if sensor is not None:
+                q, qd = sensor.measure(q, qd)
+                QM[k] = q
+            tau = torque(t_list[k], q, qd, refs[k], state)
+            if limited:
+                tau, plant_sat = clip(tau)
+                SAT[k] = plant_sat | state.saturated
+            elif track_sat:
+                SAT[k] = state.saturated
+            TAU[k] = tau
+            ctrl[:] = tau
+            if has_joint:
+                qfrc[:] = joint_dist[k]
+            if has_wrench:
+                wrench_at_point(w_out, w_point, w_com, wrench[k])
+            for _ in sub_range:
+                mj_step(model, data)
+
+    name = controller.name
+    _log.debug("controller %s: %s", name, controller.describe())
+    check = max(1, int(round(CHECK_INTERVAL_S / dt)))
+    label = f"simulating {duration:.4g} s with {name}"
+    if progress is not None:
+        progress(0.0, label)
+    wall0 = last_report = _time.perf_counter()
+    for k0 in range(0, N, check):
+        k1 = min(k0 + check, N)
+        _ticks(k0, k1)
+        why = _divergence(mj_warnings, data, (Q[k0:k1], QD[k0:k1], TAU[k0:k1]))
+        if why is not None:
+            t_fault = float(t_all[k1 - 1])
+            _log.info("divergence of %s at t = %.4g s: %s", name, t_fault, why)
+            raise SimulationError(
+                f"the tracking simulation with controller {name} diverged by t = {t_fault:.4g} s:"
+                f" {why}; lower the controller bandwidth or raise the servo rate",
+                t=t_fault, controller=name, reason=why, warnings=mj_warnings.count,
+            )  # fmt: skip
+        now = _time.perf_counter()
+        if progress is not None and now - last_report >= PROGRESS_INTERVAL_S:
+            last_report = now
+            progress(k1 / N, f"{label}: t = {float(t_all[k1 - 1]):.4g} s")
     wall = _time.perf_counter() - wall0
+    _log.info("simulated %d ticks (%.4g s) with %s in %.3g s wall, %d MuJoCo warnings",
+              N, N * dt, name, wall, mj_warnings.count)  # fmt: skip
+    if progress is not None:
+        progress(1.0, f"simulated {duration:.4g} s with {name}")
 
     sl = slice(n_hold, None)
     settings = {
@@ -241,6 +423,8 @@ def simulate(
         "plant_model_notes": _plant_notes(true),
         "wall_time_includes": "servo loop only (controller, sensor, disturbances, MuJoCo steps)",
         "ticks_simulated": N,
+        "divergence_check_interval_s": check * dt,
+        "mujoco_warnings": mj_warnings.count,
     }
     return TrackingResult(
         robot=robot,
@@ -277,6 +461,10 @@ SCENARIO_PAYLOAD_MASS: float = 2.5
 #: them): in a sweep in 5 Hz steps on the Table 1 line, 25 Hz is the lowest at which the
 #: computed-torque and adaptive controllers stay within g_v (see docs/tracking.md).
 SCENARIO_BANDWIDTH_HZ: float = 25.0
+#: Time the scenario holds the start before the motion, drives enabled (not recorded), s.
+SCENARIO_HOLD_TIME_S: float = 0.5
+#: Time the scenario simulates after the end of the motion, s.
+SCENARIO_SETTLE_TIME_S: float = 0.5
 
 
 def scenario_payload(mass: float = SCENARIO_PAYLOAD_MASS) -> Payload:
@@ -327,8 +515,8 @@ def paper_tracking_scenario(
     rate_hz: float = 1000.0,
     setpoint_period: float = 0.1,
     interpolation: Interpolation = Interpolation.CUBIC,
-    settle_time: float = 0.5,
-    hold_time: float = 0.5,
+    settle_time: float = SCENARIO_SETTLE_TIME_S,
+    hold_time: float = SCENARIO_HOLD_TIME_S,
     seed: int | None = 0,
     extra_disturbances: Sequence[Disturbance] = (),
 ) -> dict[str, TrackingResult]:
