@@ -247,14 +247,15 @@ def test_unreachable_message_names_move_and_distance(tmp_path, capsys):
     path.write_text(yaml.safe_dump(prog, sort_keys=False))
     assert main(["check", str(path)]) == 2
     err = capsys.readouterr().err
-    assert "move 1" in err and "lin" in err
+    assert "move 2 (lin" in err  # moves are counted from 1 in messages
     assert " m" in err and any(ch.isdigit() for ch in err)
     from armtraj.errors import UnreachableError
     from armtraj.program import plan_program, read_program
 
     with pytest.raises(UnreachableError) as info:
         plan_program(read_program(path))
-    assert info.value.move == 1
+    assert info.value.move == 1  # the 0-based index in the details
+    assert info.value.move_number == 2  # the number the message shows
     # The target is about 5.3 m from the shoulder; the PUMA 560 reaches under 0.9 m.
     assert 4.0 < info.value.distance < 5.5
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from armtraj.errors import ArmtrajError
+from armtraj.errors import ArmtrajError, UnlimitedMotionError
 from armtraj.limits import Limits
 from armtraj.path import CartesianArc, CartesianLine
 from armtraj.timing.classic import (
@@ -279,11 +279,17 @@ def test_cartesian_pure_reorientation_needs_angular_limits() -> None:
     lin = CartesianLine(
         pose(np.eye(3), P0), pose(np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0.0]]), P0)
     )
-    with pytest.raises(ArmtrajError, match="no speed limit"):
+    with pytest.raises(UnlimitedMotionError, match="no acceleration limit.*tool_angular_acc"):
         cartesian_scaling(lin, speed=0.25, acceleration=0.25)
+    with pytest.raises(UnlimitedMotionError, match="no acceleration limit"):
+        cartesian_scaling(lin, angular_speed=0.5)  # a speed limit alone: a step in speed
     sc = cartesian_scaling(lin, angular_speed=0.5, angular_acceleration=1.0)
     assert sc.s_end == pytest.approx(math.pi / 2)
     assert sc.duration == pytest.approx(TrapezoidScaling(math.pi / 2, 0.5, 1.0).duration)
+    # an acceleration limit alone is enough: the triangular profile, peak speed sqrt(L a)
+    tri = cartesian_scaling(lin, angular_acceleration=1.0)
+    assert tri.duration == pytest.approx(2.0 * math.sqrt(math.pi / 2 / 1.0), rel=1e-12)
+    assert tri.limited_by == {"speed": "none", "acceleration": "tool_angular_acceleration"}
 
 
 def test_cartesian_arc_total_acceleration() -> None:

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 import armtraj
-from armtraj.errors import InfeasibleError
+from armtraj.errors import ArmtrajError, InfeasibleError, UnlimitedMotionError
 from armtraj.limits import Limits
 from armtraj.path.joint import JointLine, JointSpline
 from armtraj.robot.model import Payload
@@ -35,6 +35,16 @@ def _build(case):
 def test_hard_case(case):
     robot, path, lim = _build(case)
     sd0, sd1 = case.get("sd_start", 0.0), case.get("sd_end", 0.0)
+    if case["expect"] == "unlimited":
+        with pytest.raises(UnlimitedMotionError) as eu:
+            solve_time_optimal(robot, path, lim, sd_start=sd0, sd_end=sd1, grid_points=200)
+        assert eu.value.joints == tuple(case["expect_joints"]), (case, str(eu.value))
+        assert "joint_velocity" in str(eu.value) and "robot file" in str(eu.value)
+        return
+    if case["expect"] == "nothing_to_move":
+        with pytest.raises(ArmtrajError, match="nothing to move"):
+            solve_time_optimal(robot, path, lim, sd_start=sd0, sd_end=sd1, grid_points=200)
+        return
     if case["expect"] == "infeasible":
         with pytest.raises(InfeasibleError) as ei:
             solve_time_optimal(robot, path, lim, sd_start=sd0, sd_end=sd1, grid_points=200)

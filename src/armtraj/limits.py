@@ -21,7 +21,7 @@ from armtraj.errors import ArmtrajError
 if TYPE_CHECKING:  # pragma: no cover
     from armtraj.robot.model import Robot
 
-__all__ = ["Limits"]
+__all__ = ["Limits", "WHERE_TO_SET_LIMITS", "unlimited_message"]
 
 _JOINT = ("joint_velocity", "joint_acceleration", "joint_torque")
 _SCALAR = ("tool_speed", "tool_acceleration", "tool_angular_speed", "tool_angular_acceleration")
@@ -34,6 +34,42 @@ _UNITS = {
     "tool_angular_speed": "rad/s",
     "tool_angular_acceleration": "rad/s^2",
 }
+
+
+#: Where a user gives the limits a motion lacks, for the messages of
+#: :class:`~armtraj.errors.UnlimitedMotionError`.
+WHERE_TO_SET_LIMITS = (
+    "give them in the program's limits: (joint_velocity / joint_acceleration, or their _deg_s / "
+    "_deg_s2 forms, or tool_speed / tool_acceleration), in the robot file's per-joint velocity "
+    "/ acceleration, or in Python as Limits(joint_velocity=..., joint_acceleration=...)"
+)
+
+
+def _joint_list(joints: tuple[int, ...]) -> str:
+    if not joints:
+        return ""
+    if len(joints) == 1:
+        return f"joint {joints[0]}"
+    return "joints " + ", ".join(str(j) for j in joints)
+
+
+def unlimited_message(what: str, joints: tuple[int, ...], where: str, missing: str) -> str:
+    """The one-line message of an :class:`~armtraj.errors.UnlimitedMotionError`.
+
+    Args:
+        what: The stage that found it (``"time-optimal"``, ``"trapezoid profile"``, ...).
+        joints: 1-based joints that move without the missing limits (may be empty).
+        where: Where along the path (``"over s = [0, 1] (the whole path)"``).
+        missing: The kind of limit missing (``"a velocity or acceleration limit"``).
+
+    Returns:
+        The message.
+    """
+    who = _joint_list(joints)
+    moving = (f"{who} move{'s' if len(joints) == 1 else ''} without {missing}" if who
+              else f"nothing bounds the path speed (no {missing} applies)")
+    return (f"{what}: no finite limit sets the duration {where}: {moving}, so the motion would "
+            f"take no time; {WHERE_TO_SET_LIMITS}")
 
 
 @dataclass(frozen=True)
@@ -172,6 +208,23 @@ class Limits:
         (``armtraj.timing.topp._static_of``). Not a field: equality and ``replace`` ignore it.
         """
         return {}
+
+    def unlimited_joints(self, kind: str = "any") -> tuple[int, ...]:
+        """1-based joints without a finite limit of a kind.
+
+        Args:
+            kind: ``"any"``: no finite velocity, acceleration or torque bound in either
+                direction; ``"acceleration"``: no finite acceleration bound in either direction.
+
+        Returns:
+            The joints, in order.
+        """
+        names = ("joint_acceleration",) if kind == "acceleration" else _JOINT
+        free = np.ones(self.dof, dtype=bool)
+        for name in names:
+            hi, lo = self.bounds(name)
+            free &= ~(np.isfinite(hi) | np.isfinite(lo))
+        return tuple(int(j) + 1 for j in np.flatnonzero(free))
 
     @property
     def has_torque(self) -> bool:

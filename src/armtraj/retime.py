@@ -17,6 +17,7 @@ from armtraj.errors import ArmtrajError
 from armtraj.limits import Limits
 from armtraj.path.joint import JointSpline, SplineEnd
 from armtraj.timing.topp import Backend, TimeOptimalResult, solve_time_optimal
+from armtraj.tolerances import ZERO_MOTION_TOL
 
 if TYPE_CHECKING:  # pragma: no cover
     from armtraj.robot.model import Robot
@@ -75,8 +76,10 @@ def retime(
         scaling, so ``q(t) = result.path.evaluate(result.scaling.evaluate(t).s).q``.
 
     Raises:
-        ArmtrajError: Bad waypoints or limits.
+        ArmtrajError: Bad waypoints or limits; all waypoints equal ("nothing to move").
         InfeasibleError: No time scaling satisfies the limits.
+        UnlimitedMotionError: A moving joint is bounded by no finite limit somewhere along the
+            spline (infinite limits), so the duration would be meaningless.
     """
     q = np.asarray(waypoints, dtype=float)
     if q.ndim != 2 or q.shape[0] < 2 or q.shape[1] < 1:
@@ -91,6 +94,11 @@ def retime(
             field="waypoints", value=float(q[tuple(bad)]),
         )
     dof = q.shape[1]
+    if np.max(np.abs(q - q[0])) <= ZERO_MOTION_TOL:
+        raise ArmtrajError(
+            f"retime: all {q.shape[0]} waypoints are the same configuration: nothing to move",
+            field="waypoints", reason="nothing to move",
+        )
     if robot is not None and robot.dof != dof:
         raise ArmtrajError(
             f"retime: waypoints have {dof} joints but robot {robot.name} has {robot.dof}",

@@ -71,6 +71,11 @@ TOPP_LIMIT_MARGIN: float = 5e-5
 #: Bounds ṡ where no limit does (a zero-length segment): traversal then takes 1 / cap s.
 TOPP_SPEED_CAP: float = 1e9
 
+#: Joint motion (rad or m) below which a move, or a stretch of a path, does not move: a PTP whose
+#: joints all change by at most this much, or a path stretch along which no joint moves more, is
+#: "nothing to move" (an error, not a motion of a few nanoseconds).
+ZERO_MOTION_TOL: float = 1e-12
+
 #: Largest joint position (rad or m) and velocity (rad/s or m/s) gap allowed where one move of a
 #: trajectory sequence ends and the next begins.
 JOIN_TOL: float = 1e-6
@@ -106,3 +111,10 @@ PATH_RATE_RTOL: float = 3e-7
 #: polished to rounding level). A knot off by more turns into rate errors of order
 #: ``residual / h²`` (``h`` the knot spacing) that no knot refinement removes.
 IK_EXACT_TOL: float = 1e-12
+
+#: Relative size below which a reported quantity counts as numerical noise and the report and its
+#: figures leave it out: a peak at or below NOISE_RTOL times the quantity's scale (its limit, or
+#: the largest peak of its kind: the same quantity over all joints; linear and angular tool rates
+#: of the same order compared as numbers, per metre). It is a few times PATH_RATE_RTOL, the
+#: relative accuracy of the tool path derivatives, so what lies below it is rounding, not motion.
+NOISE_RTOL: float = 1e-6

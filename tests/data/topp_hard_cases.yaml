@@ -1,7 +1,9 @@
 # Hard cases for the time-optimal solver (tests/test_topp_hard.py).
 # Joint values in degrees (converted on load); limits in SI (rad/s, rad/s^2, N*m, m/s, m/s^2).
 # path: line (joints: [q0, q1]) or spline (joints: [q0, ..., qn], uniform s in [0, 1], clamped).
-# expect: feasible (dense check <= 1 + 1e-6) or infeasible (constraint prefix).
+# expect: feasible (dense check <= 1 + 1e-6), infeasible (constraint prefix), unlimited (a moving
+# joint bounded by no finite limit: UnlimitedMotionError naming expect_joints, 1-based) or
+# nothing_to_move (the path does not move).
 - name: tiny_motion
   robot: puma560
   path: line
@@ -13,8 +15,44 @@
   path: line
   joints: [[0, 45, -180, 0, 45, 0], [0, 45, -180, 0, 45, 0]]
   limits: {joint_velocity: 1.0, joint_acceleration: 2.0, tool_speed: 0.25}
+  expect: nothing_to_move
+- name: no_limits_at_all
+  robot: puma560
+  path: line
+  joints: [[0, 45, -180, 0, 45, 0], [90, 45, -180, 0, 45, 0]]
+  limits: {}
+  expect: unlimited
+  expect_joints: [1]
+- name: limited_joint_nearly_stops
+  robot: puma560
+  path: spline
+  # joint 1 (limited) moves, then (nearly: the spline overshoots) stands still while joint 2
+  # (unlimited) moves on: joint 1's small motion still bounds the path speed
+  joints: [[0, 45, -180, 0, 45, 0], [30, 45, -180, 0, 45, 0], [30, 45, -180, 0, 45, 0],
+           [30, 45, -180, 0, 45, 0]]
+  limits: {joint_velocity: [1.0, .inf, 1.0, 1.0, 1.0, 1.0],
+           joint_acceleration: [2.0, .inf, 2.0, 2.0, 2.0, 2.0]}
   expect: feasible
-  max_duration: 1.0e-6
+- name: acceleration_only_rest_to_rest
+  robot: puma560
+  path: spline
+  joints: [[0, 45, -180, 0, 45, 0], [20, 30, -160, 10, 40, 5], [40, 50, -170, 0, 60, 10]]
+  limits: {joint_acceleration: 2.0}
+  expect: feasible
+- name: velocity_only_with_a_reversal
+  robot: puma560
+  path: spline
+  joints: [[0, 45, -180, 0, 45, 0], [20, 55, -170, 10, 50, 5], [0, 45, -180, 0, 45, 0]]
+  limits: {joint_velocity: 1.0}
+  expect: feasible
+- name: only_an_unlimited_joint_moves
+  robot: puma560
+  path: line
+  joints: [[0, 45, -180, 0, 45, 0], [0, 60, -180, 0, 45, 0]]
+  limits: {joint_velocity: [1.0, .inf, .inf, .inf, .inf, .inf],
+           joint_acceleration: [2.0, .inf, .inf, .inf, .inf, .inf]}
+  expect: unlimited
+  expect_joints: [2]
 - name: repeated_waypoint
   robot: puma560
   path: spline

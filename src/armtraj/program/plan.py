@@ -18,12 +18,15 @@ limits; ``trapezoid``, ``cubic`` and ``quintic`` with the classic law of
 :mod:`armtraj.timing.classic` whose speed and acceleration bounds on s keep every joint and tool
 limit (see :func:`classic_bounds`).
 
-Every error raised on the way is re-raised with the move named (index, kind, YAML line) and
-the move index in its details, keeping its type (``UnreachableError`` keeps ``distance``).
+Every error raised on the way is re-raised with the move named (``move N``, counted from 1, its
+kind and YAML line) and, in its details, ``move`` (the 0-based index into ``program.moves``)
+and ``move_number`` (the 1-based number the message shows), keeping its type
+(``UnreachableError`` keeps ``distance``).
 """
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 from collections.abc import Callable
@@ -33,8 +36,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from armtraj._typing import FloatArray, frozen
-from armtraj.errors import ArmtrajError, InfeasibleError, UnreachableError
-from armtraj.limits import Limits
+from armtraj.errors import ArmtrajError, InfeasibleError, UnlimitedMotionError, UnreachableError
+from armtraj.limits import Limits, unlimited_message
 from armtraj.program.model import (
     CircMove,
     LinMove,
@@ -46,8 +49,10 @@ from armtraj.program.model import (
     SplineMove,
 )
 from armtraj.robot.model import Robot
+from armtraj.tolerances import ZERO_MOTION_TOL
 
 if TYPE_CHECKING:  # pragma: no cover
+    from armtraj.budget import Budget
     from armtraj.path.base import JointPath
     from armtraj.timing.base import TimeScaling
 
@@ -55,6 +60,12 @@ __all__ = ["PlannedMove", "Plan", "Progress", "classic_bounds", "plan_program"]
 
 #: A progress callback: fraction done in [0, 1] and a short label of the current stage.
 Progress = Callable[[float, str], None]
+
+log = logging.getLogger(__name__)
+
+#: The reader's default interpolation period, s: a plan whose setpoints fit at this period but
+#: not at the program's is refused with cause ``period``.
+DEFAULT_PERIOD = 0.01
 
 #: Samples of s used to bound a path's derivatives for the classic laws.
 CLASSIC_SAMPLES = 2001
@@ -121,25 +132,78 @@ class Plan:
         """Total duration, s."""
         return float(self.trajectory.duration)
 
-    def check(self, *, dt: float | None = None) -> list[Any]:
+    def setpoint_count(self, period: float | None = None) -> int:
+        """How many setpoints the whole plan has at the interpolation period.
+
+        ``Trajectory.setpoints`` of :attr:`trajectory` returns this many rows: the times
+        ``0, period, 2 period, ...`` and the end time, exactly. Computed without sampling (so
+        it may be huge: compare it with a budget before sampling); use it (with
+        :meth:`setpoint_bytes`) to refuse outputs that would not fit before making them.
+
+        Args:
+            period: Interpolation period, s (default the program's ``period``).
+
+        Returns:
+            The count.
+        """
+        from armtraj.trajectory.trajectory import time_grid_count
+
+        p = self.program.period if period is None else float(period)
+        return time_grid_count(self.duration, p)
+
+    def setpoint_bytes(self, period: float | None = None) -> int:
+        """Estimated memory of the sampled setpoints of the whole plan, bytes.
+
+        Args:
+            period: Interpolation period, s (default the program's ``period``).
+        """
+        from armtraj.trajectory.trajectory import sample_bytes
+
+        return self.setpoint_count(period) * sample_bytes(self.robot.dof)
+
+    def check(self, *, dt: float | None = None, budget: Budget | None = None) -> list[Any]:
         """The trajectory layer's dense check of each move under that move's limits.
 
         Args:
             dt: Check step, s (default :data:`armtraj.tolerances.CHECK_DT`).
+            budget: Memory and time budget (default :class:`~armtraj.budget.Budget()`): the
+                samples of the whole check are counted and refused before any is made.
 
         Returns:
             One ``CheckReport`` per move.
+
+        Raises:
+            BudgetError: The check would exceed the budget (cause ``check step`` or
+                ``duration``).
         """
+        from armtraj.budget import Budget
         from armtraj.tolerances import CHECK_DT
+        from armtraj.trajectory.check import require_check
 
         step = CHECK_DT if dt is None else dt
-        return [m.trajectory.check(m.move.limits, dt=step) for m in self.moves]
+        if not (isinstance(step, int | float) and math.isfinite(step) and step > 0):
+            raise ArmtrajError(f"check: dt must be finite and > 0 s, got {dt}", field="dt",
+                               value=dt)
+        b = Budget() if budget is None else budget
+        # the moves are checked one at a time: the memory is that of the longest move, the
+        # time that of all of them
+        longest = max(m.duration for m in self.moves)
+        require_check(longest, step, self.robot.dof, b, what="dense check of the longest move")
+        require_check(self.duration, step, self.robot.dof,
+                      Budget(memory_bytes=math.inf, seconds=b.seconds))
+        out = []
+        for m in self.moves:
+            out.append(m.trajectory.check(m.move.limits, dt=step, budget=b))
+            if log.isEnabledFor(logging.DEBUG):
+                log.debug("checked %s: %s", m.move.label, out[-1].summary())
+        return out
 
 
 def _reraise(exc: ArmtrajError, move: Move) -> ArmtrajError:
     """The same error type, its message prefixed with the move, ``move`` added to its details."""
     details = dict(exc.details)
     details["move"] = move.index
+    details["move_number"] = move.number
     details.setdefault("line", move.line or None)
     msg = f"{move.label}: {exc.message}"
     try:
@@ -190,7 +254,9 @@ def classic_bounds(robot: Robot, path: JointPath, limits: Limits) -> tuple[float
         ``(V, A)`` in (unit of s)/s and (unit of s)/s².
 
     Raises:
-        InfeasibleError: No finite bound exists (nothing limits the motion).
+        UnlimitedMotionError: No acceleration-type limit applies to the moving joints or the
+            tool (``V`` may be ``inf``: acceleration limits alone are enough).
+        ArmtrajError: The path does not move ("nothing to move").
     """
     from armtraj.robot.kinematics import tool_velocity_acceleration
 
@@ -222,12 +288,24 @@ def classic_bounds(robot: Robot, path: JointPath, limits: Limits) -> tuple[float
     for m1, m2, _lv, la in rows:
         if m1 > 0 and math.isfinite(la):
             A = min(A, (la - m2 * V * V) / m1 if math.isfinite(V) else la / m1)
-    if not (math.isfinite(V) and math.isfinite(A)) or A <= 0 or V <= 0:
-        raise InfeasibleError(
-            "a classic profile needs a finite speed and acceleration bound: set joint velocity "
-            "and acceleration limits (or tool limits) in the program's limits",
-            constraint="limits",
+    if not math.isfinite(A):
+        # no acceleration-type limit on anything that moves: a classic law would start and
+        # stop in no time (with a speed limit alone, a step in speed); acceleration alone is
+        # enough (V = inf: the law never cruises)
+        moved = m1j * path.s_end
+        moving = [j + 1 for j in range(robot.dof) if moved[j] > ZERO_MOTION_TOL]
+        if not moving:
+            raise ArmtrajError("the path does not move: nothing to move", field="path",
+                               reason="nothing to move")
+        joints = tuple(j for j in moving if not math.isfinite(float(ja[j - 1]))) or tuple(moving)
+        raise UnlimitedMotionError(
+            unlimited_message("classic profile", joints, "over the whole move",
+                              "an acceleration limit (a classic time law needs one)"),
+            joints=joints, s=(0.0, float(path.s_end)), constraint="joint_acceleration",
         )
+    if A <= 0 or V <= 0:  # pragma: no cover - every bound above is a positive ratio
+        raise InfeasibleError(f"classic profile: the bounds V = {V:.6g}, A = {A:.6g} on the "
+                              "path speed are not positive", constraint="limits")
     return V, A
 
 
@@ -255,8 +333,9 @@ def _joint_path(robot: Robot, move: Move, q0: FloatArray, T0: FloatArray, g_p: f
             q1 = np.asarray(ik(robot, _pose(robot, move.pose, T0), q0), dtype=float)
         else:  # pragma: no cover - the reader sets exactly one of joints and pose
             raise ArmtrajError("a ptp move needs joints or a pose")
-        if np.max(np.abs(q1 - q0)) == 0.0:
-            raise ArmtrajError("the target equals the current configuration; nothing to move")
+        if np.max(np.abs(q1 - q0)) <= ZERO_MOTION_TOL:
+            raise ArmtrajError("the target equals the current configuration; nothing to move",
+                               field="target", reason="nothing to move")
         return JointLine(q0, q1)
     if isinstance(move, SplineMove):
         if move.joints is not None:
@@ -304,23 +383,58 @@ def _joint_path(robot: Robot, move: Move, q0: FloatArray, T0: FloatArray, g_p: f
     return joint_path_from_cartesian(robot, cpath, q0, g_p=g_p)
 
 
-def plan_program(program: Program, *, progress: Progress | None = None) -> Plan:
+def _require_setpoints(program: Program, out: list[PlannedMove], duration: float,
+                       budget: Budget) -> None:
+    """Refuse a plan whose setpoints (``duration / period``) would exceed the budget."""
+    from armtraj.trajectory.trajectory import SETPOINT_SECONDS, sample_bytes, time_grid_size
+
+    period = program.period
+    n = time_grid_size(duration, period)
+    per = sample_bytes(program.robot.dof)
+    if n * per <= budget.memory_bytes and n * SETPOINT_SECONDS <= budget.seconds:
+        return
+    slowest = max(out, key=lambda m: m.duration)
+    # the period is to blame when the same motion at the default period would fit
+    at_default = time_grid_size(duration, max(period, DEFAULT_PERIOD))
+    if period < DEFAULT_PERIOD and at_default * per <= budget.memory_bytes \
+            and at_default * SETPOINT_SECONDS <= budget.seconds:
+        cause, hint = "period", f"raise the program's period (now {period:g} s)"
+    else:
+        cause = "duration"
+        hint = (f"the plan lasts {duration:.3g} s ({slowest.move.label} alone "
+                f"{slowest.duration:.3g} s): raise the speed or limits that make it this slow")
+    budget.require(f"setpoints at the {period:g} s period", n, bytes_per_sample=per,
+                   seconds_per_sample=SETPOINT_SECONDS, cause=cause, hint=hint)
+
+
+def plan_program(program: Program, *, progress: Progress | None = None,
+                 budget: Budget | None = None) -> Plan:
     """Plan every move of a program.
+
+    Right after each move is timed, the setpoints of the plan so far (``duration / period``)
+    are counted against ``budget``, so a plan whose setpoints could not be made is refused
+    before anything is sampled.
 
     Args:
         program: A validated program.
         progress: Called with (fraction done, label) after each move.
+        budget: Memory and time budget (default :class:`~armtraj.budget.Budget()`).
 
     Returns:
         The :class:`Plan`.
 
     Raises:
         ArmtrajError: A target is unreachable (``UnreachableError`` with ``distance``), outside
-            the joint limits, singular, or the move cannot be timed (``InfeasibleError``); the
-            message names the move.
+            the joint limits, singular, or the move cannot be timed (``InfeasibleError``,
+            ``UnlimitedMotionError`` when no finite limit sets its duration); the message
+            names the move.
+        BudgetError: The setpoints would exceed the budget (cause ``period`` or
+            ``duration``).
     """
+    from armtraj.budget import Budget
     from armtraj.trajectory import Trajectory, TrajectorySequence
 
+    budget = Budget() if budget is None else budget
     robot = program.robot
     t_all = time.perf_counter()
     q = np.asarray(program.q_start, dtype=float)
@@ -348,6 +462,11 @@ def plan_program(program: Program, *, progress: Progress | None = None) -> Plan:
             )
         )
         t_start += float(traj.duration)
+        if log.isEnabledFor(logging.DEBUG):
+            log.debug("planned %s: %s path, %s time law, %.6g s (%.3g ms)", move.label,
+                      type(path).__name__, move.profile.value, traj.duration,
+                      1e3 * out[-1].compute_time)
+        _require_setpoints(program, out, t_start, budget)
         q = np.asarray(path.evaluate(path.s_end).q[0], dtype=float)
         if progress is not None:
             progress(len(out) / n, f"planned {move.label}")

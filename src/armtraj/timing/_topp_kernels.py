@@ -407,17 +407,42 @@ def _backward_grid_from(lin_g: FloatArray, ell_g: FloatArray, corr: FloatArray,
         first = max(last - STAGE_BLOCK + 1, 0)
         _block_rows(lin_g, ell_g, corr, kappa, x_cap, delta, first, last, lin, ell)
         status, stage, stopped = _backward_range(lin, ell, first, delta, lo, hi, last, first,
-                                                 stop_below)
+                                                 stop_below, x_cap)
         if status != STATUS_OK or stopped:
             return status, stage
         last = first - 1
     return STATUS_OK, -1
 
 
+#: A stage whose x-range reaches this fraction of the path speed cap is bounded above by the
+#: cap alone (no velocity-type row): its upper end is bracketed first (:func:`_upper_bracket`).
+_CAP_SEARCH = 0.5
+
+
+@numba.njit(cache=True)
+def _upper_bracket(up: FloatArray, nu: int, low: FloatArray, nl: int, ell: FloatArray,
+                   lo_n: float, hi_n: float, itd: float, a: float, xhi: float) -> float:
+    """An upper search limit within a factor 2 of a stage's largest feasible x.
+
+    Where only the path speed cap bounds x from above (no velocity-type limit; acceleration
+    or torque limits alone), a Newton search started at the cap (``~1e18 s_end²``) loses every
+    digit of a small answer to cancellation. Doubling from the feasible lower end ``a`` until
+    the gap turns negative (the gap is concave in x, so feasible x form one interval) gives a
+    start close to the answer; the cap is returned when every doubling stays feasible.
+    """
+    t = max(2.0 * a, 2.0 * hi_n, 1e-30)
+    while t < xhi:
+        U, _, L, _ = _ubounds_n(up, nu, low, nl, ell, t, lo_n, hi_n, itd)
+        if U - L < 0.0:
+            return t
+        t *= 2.0
+    return xhi
+
+
 @numba.njit(cache=True)
 def _backward_range(lin: FloatArray, ell: FloatArray, off: int, delta: FloatArray,
-                    lo: FloatArray, hi: FloatArray, start: int, stop: int, stop_below: int
-                    ) -> tuple[int, int, bool]:
+                    lo: FloatArray, hi: FloatArray, start: int, stop: int, stop_below: int,
+                    x_cap: float = _INF) -> tuple[int, int, bool]:
     """Recompute ``K_i`` for ``i = start`` down to ``stop`` in place (``K_{start+1}`` given).
 
     Stage ``i``'s rows are ``lin[i - off]``, ``ell[i - off]``. Below stage ``stop_below`` (whose
@@ -445,6 +470,8 @@ def _backward_range(lin: FloatArray, ell: FloatArray, off: int, delta: FloatArra
         a, oka = _stage_end(up, nu, low, nl, en, lo[i + 1], hi[i + 1], itd, xlo, xhi, False)
         if not oka:
             return STATUS_EMPTY, i, False
+        if xhi >= _CAP_SEARCH * x_cap:
+            xhi = _upper_bracket(up, nu, low, nl, en, lo[i + 1], hi[i + 1], itd, a, xhi)
         b, okb = _stage_end(up, nu, low, nl, en, lo[i + 1], hi[i + 1], itd, a, xhi, True)
         if not okb:
             return STATUS_EMPTY, i, False

@@ -21,9 +21,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from armtraj._typing import ArrayLike, FloatArray
-from armtraj.errors import ArmtrajError
+from armtraj.errors import ArmtrajError, UnlimitedMotionError
+from armtraj.limits import unlimited_message
 from armtraj.path.joint import JointLine
 from armtraj.timing.base import ScalingSample, TimeScaling
+from armtraj.tolerances import ZERO_MOTION_TOL
 
 if TYPE_CHECKING:  # pragma: no cover
     from armtraj.limits import Limits
@@ -433,9 +435,10 @@ class SynchronizedPTP:
         dd = aa if d is None else _joint_vector("deceleration limit", d, n, "rad/s^2")
         delta = np.abs(self.path.q1 - self.path.q0)
         moving = delta > 0
-        if not np.any(moving):
+        if not np.any(delta > ZERO_MOTION_TOL):
             raise ArmtrajError(
-                "PTP start and end joints are equal; nothing to move", field="target"
+                "PTP start and end joints are equal; nothing to move", field="target",
+                reason="nothing to move",
             )
         with np.errstate(divide="ignore"):
             rv = np.where(moving, vv / np.where(moving, delta, 1.0), np.inf)
@@ -443,9 +446,11 @@ class SynchronizedPTP:
             rd = np.where(moving, dd / np.where(moving, delta, 1.0), np.inf)
         V, A, D = float(rv.min()), float(ra.min()), float(rd.min())
         if not math.isfinite(A) or not math.isfinite(D):
-            raise ArmtrajError(
-                "PTP needs a finite acceleration limit on at least one moving joint",
-                field="acceleration",
+            joints = tuple(int(j) + 1 for j in np.flatnonzero(moving))
+            raise UnlimitedMotionError(
+                unlimited_message("PTP", joints, "over the whole move",
+                                  "a finite acceleration limit (a PTP's time law needs one)"),
+                joints=joints, s=(0.0, 1.0), constraint="joint_acceleration",
             )
         self.velocity_joint = int(np.argmin(rv)) + 1 if math.isfinite(V) else None
         self.acceleration_joint = int(np.argmin(np.minimum(ra, rd))) + 1
@@ -530,7 +535,9 @@ def cartesian_scaling(
         naming the limit that binds (``"tool_speed"``, ``"tool_angular_speed"``, ...).
 
     Raises:
-        ArmtrajError: A limit is not > 0, or the binding limits are all unset.
+        ArmtrajError: A limit is not > 0.
+        UnlimitedMotionError: No acceleration limit applies (a speed limit alone leaves the
+            start and stop without a time); an acceleration limit alone is enough.
     """
     v = _positive("tool_speed", speed, "m/s", allow_inf=True)
     a = _positive("tool_acceleration", acceleration, "m/s^2", allow_inf=True)
@@ -559,18 +566,19 @@ def cartesian_scaling(
     V, vname = min(cand_v, key=lambda c: c[0])
     A, aname = min(cand_a, key=lambda c: c[0])
     what = f"{path.kind} of {path.s_end:.6g} {'rad' if path.is_reorientation else 'm'}"
-    if not math.isfinite(V):
-        raise ArmtrajError(
-            f"{what}: no speed limit is set ({', '.join(c[1] for c in cand_v)}); the duration is "
-            "undefined",
-            field=cand_v[0][1],
-        )
     if not math.isfinite(A):
-        raise ArmtrajError(
-            f"{what}: no acceleration limit is set ({', '.join(c[1] for c in cand_a)}); the "
-            "duration is undefined",
-            field=cand_a[0][1],
+        # a speed limit alone leaves the speed-up from rest without a time (a step in speed);
+        # an acceleration limit alone is enough (triangular profile)
+        name = cand_a[0][1]
+        also = " or the move's acceleration:" if name == "tool_acceleration" else ""
+        raise UnlimitedMotionError(
+            f"{what}: no acceleration limit is set ({', '.join(c[1] for c in cand_a)}), so the "
+            f"start and stop would take no time; give {name} (in the program's limits:{also}; "
+            f"in Python the {name.removeprefix('tool_')} argument)",
+            joints=(), s=(0.0, path.s_end), constraint=name,
         )
+    if not math.isfinite(V):
+        vname = "none"
     scaling: CubicScaling | QuinticScaling | TrapezoidScaling = fastest_scaling(
         law, path.s_end, V, A
     )

@@ -31,6 +31,7 @@ under torque limits with a payload, the largest feasible fraction of the payload
 from __future__ import annotations
 
 import enum
+import logging
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -38,8 +39,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from armtraj._typing import FloatArray
-from armtraj.errors import ArmtrajError, InfeasibleError
-from armtraj.limits import Limits
+from armtraj.errors import ArmtrajError, InfeasibleError, UnlimitedMotionError
+from armtraj.limits import Limits, unlimited_message
 from armtraj.timing import _topp_kernels as K
 from armtraj.timing.base import ScalingSample, TimeScaling
 from armtraj.timing.constraints import (
@@ -54,7 +55,7 @@ from armtraj.timing.constraints import (
     ToolSpeedConstraint,
     build_constraints,
 )
-from armtraj.tolerances import TOPP_LIMIT_MARGIN, TOPP_SPEED_CAP
+from armtraj.tolerances import TOPP_LIMIT_MARGIN, TOPP_SPEED_CAP, ZERO_MOTION_TOL
 
 if TYPE_CHECKING:  # pragma: no cover
     from armtraj.path.base import JointPath
@@ -68,6 +69,8 @@ __all__ = [
     "TimeOptimalScaling",
     "solve_time_optimal",
 ]
+
+log = logging.getLogger(__name__)
 
 #: Dense-check acceptance inside the solver: every quantity at or below (1 + this) times its
 #: limit at the check points (the public guarantee, LIMIT_RTOL = 1e-6, leaves 100x headroom for
@@ -737,6 +740,11 @@ def solve_time_optimal(
             split = _loss_split(scaling, worst, ends) & splittable
             n_opt += 1
         if not bad.any() and not relin and not split.any():
+            _refuse_unlimited(setup, scaling)
+            if log.isEnabledFor(logging.DEBUG):
+                log.debug("time-optimal: done after %d rounds: %d intervals, duration %.6g s, "
+                          "largest check ratio %.9g", it, grid.size - 1, scaling.duration,
+                          float(worst.max()) if worst.size else 0.0)
             return TimeOptimalResult(
                 scaling, scaling.grid, scaling.x, scaling.u, _names(setup, active),
                 float(worst.max()) if worst.size else 0.0, it, n_check,
@@ -781,6 +789,60 @@ def solve_time_optimal(
 
 _NONE = -1
 _CAPPED = -2
+
+
+def _refuse_unlimited(setup: _Setup, scaling: TimeOptimalScaling) -> None:
+    """Raise where no finite limit bounds the path speed over an interval of the grid.
+
+    An interval whose two ends both sit at the path speed cap (:data:`TOPP_SPEED_CAP`) is
+    bounded by no limit: its time (``~1 / TOPP_SPEED_CAP``) would be meaningless. A single grid
+    point at the cap is accepted (a point where every limited joint stands still for an
+    instant under velocity limits alone; the intervals on either side are timed by the limits).
+
+    Raises:
+        UnlimitedMotionError: Naming the joints that move there without limits and the s range.
+        ArmtrajError: The path does not move at all there ("nothing to move").
+    """
+    cap = scaling.x >= setup.x_cap * (1.0 - 1e-6)
+    both = cap[:-1] & cap[1:]
+    if not both.any():
+        return
+    grid = scaling.grid
+    touch = cap[:-1] | cap[1:]
+    # stretches of consecutive intervals that touch the cap and hold a fully capped interval
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], touch.astype(np.int8), [0]])))
+    s_end = setup.path.s_end
+    found: list[tuple[float, float, tuple[int, ...]]] = []
+    for a, b in zip(edges[::2], edges[1::2], strict=True):
+        if not both[a:b].any():
+            continue
+        s0, s1 = float(grid[a]), float(grid[b])
+        dq = setup.path.evaluate(np.linspace(s0, s1, 65)).dq
+        moved = np.max(np.abs(dq), axis=0) * (s1 - s0)
+        moving = tuple(int(j) + 1 for j in np.flatnonzero(moved > ZERO_MOTION_TOL))
+        if moving:
+            found.append((s0, s1, moving))
+        elif s0 <= 0.0 and s1 >= s_end:
+            raise ArmtrajError("time-optimal: the path does not move (its start and end "
+                               "configurations coincide): nothing to move", field="path",
+                               reason="nothing to move")
+        elif log.isEnabledFor(logging.DEBUG):
+            # no joint moves more than ZERO_MOTION_TOL here: no limit could give it a time
+            log.debug("time-optimal: the path stands still over s = [%.9g, %.9g]", s0, s1)
+    if not found:
+        return
+    s0, s1, moving = found[0]
+    whole = s0 <= 0.0 and s1 >= s_end
+    where = ("over the whole path" if whole else
+             f"over s = [{s0:.6g}, {s1:.6g}] of [0, {s_end:.6g}]")
+    if len(found) > 1:
+        where += f" (and {len(found) - 1} more stretch{'es' if len(found) > 2 else ''})"
+    free = set(setup.limits.unlimited_joints())
+    joints = tuple(j for j in moving if j in free) or moving
+    raise UnlimitedMotionError(
+        unlimited_message("time-optimal", joints, where, "a velocity or acceleration limit"),
+        joints=joints, s=(s0, s1), constraint="path_speed_cap",
+    )
 
 
 def _names(setup: _Setup, active: np.ndarray) -> tuple[str, ...]:

@@ -27,15 +27,32 @@ import numpy as np
 from armtraj._typing import FloatArray
 from armtraj.errors import ArmtrajError
 from armtraj.tolerances import CHECK_DT, LIMIT_RTOL
-from armtraj.trajectory.trajectory import _with_tool, time_grid
+from armtraj.trajectory.trajectory import _with_tool, time_grid, time_grid_size
 
 if TYPE_CHECKING:  # pragma: no cover
+    from armtraj.budget import Budget
     from armtraj.limits import Limits
     from armtraj.robot.model import Robot
     from armtraj.trajectory.sequence import TrajectorySequence
     from armtraj.trajectory.trajectory import Trajectory
 
-__all__ = ["CheckEntry", "CheckReport", "check"]
+__all__ = ["CHECK_SECONDS", "CheckEntry", "CheckReport", "check", "check_bytes"]
+
+#: Estimated time of the dense check per sample, s (measured about 4 µs on this project's
+#: 2-core machines without torque limits; inverse dynamics adds about as much).
+CHECK_SECONDS: float = 8e-6
+
+
+def check_bytes(dof: int) -> int:
+    """Estimated peak memory of the dense check per sample of one move, bytes.
+
+    The check holds the joint states, tool twist and acceleration, the limits broadcast per
+    sample and their ratios at once (measured about 1.3 kB per sample for 6 joints).
+
+    Args:
+        dof: Number of joints.
+    """
+    return 8 * (24 * dof + 80)
 
 _UNITS = {
     "joint_position": "rad",
@@ -227,12 +244,42 @@ def _ratio_range(x: FloatArray, lo: FloatArray, hi: FloatArray) -> tuple[FloatAr
     return ratio, side
 
 
+def require_check(duration: float, dt: float, dof: int, budget: Budget | None,
+                  what: str = "dense check") -> None:
+    """Refuse a dense check of ``duration`` seconds at step ``dt`` that exceeds the budget.
+
+    Args:
+        duration: Checked time, s.
+        dt: Check step, s.
+        dof: Number of joints.
+        budget: The budget (default :class:`~armtraj.budget.Budget()`).
+        what: The stage, for the message.
+
+    Raises:
+        BudgetError: Over the memory or time budget; the cause is ``check step`` when the
+            default step :data:`~armtraj.tolerances.CHECK_DT` would fit, else ``duration``.
+    """
+    from armtraj.budget import Budget
+
+    b = Budget() if budget is None else budget
+    n = time_grid_size(duration, dt)
+    fits_default = time_grid_size(duration, max(dt, CHECK_DT)) * check_bytes(dof) \
+        <= b.memory_bytes and dt < CHECK_DT
+    cause = "check step" if fits_default else "duration"
+    hint = (f"raise the check step (now {dt:g} s)" if fits_default else
+            f"the motion lasts {duration:.3g} s: raise its speed or limits")
+    b.require(f"{what} at a {dt:g} s step over {duration:.6g} s", n,
+              bytes_per_sample=check_bytes(dof), seconds_per_sample=CHECK_SECONDS,
+              cause=cause, hint=hint)
+
+
 def check(
     motion: Trajectory | TrajectorySequence,
     limits: Limits | Sequence[Limits],
     *,
     dt: float = CHECK_DT,
     robot: Robot | None = None,
+    budget: Budget | None = None,
 ) -> CheckReport:
     """Densely re-check a trajectory or sequence against limits.
 
@@ -244,12 +291,15 @@ def check(
         dt: Sampling step, s (default 1 ms).
         robot: The robot to check with (default the trajectory's); e.g. the same arm carrying
             a payload, for the torques.
+        budget: Memory and time budget (default :class:`~armtraj.budget.Budget()`): the
+            samples (``duration / dt``) are counted and refused before any is made.
 
     Returns:
         A :class:`CheckReport`.
 
     Raises:
         ArmtrajError: ``dt`` is not > 0, or the limits are for another number of joints.
+        BudgetError: The check would exceed the budget (cause ``check step`` or ``duration``).
     """
     rb = motion.moves[0].robot if robot is None else robot
     n_moves = len(motion.moves)
@@ -269,6 +319,7 @@ def check(
             )
     if not math.isfinite(dt) or dt <= 0:
         raise ArmtrajError(f"check: dt must be finite and > 0 s, got {dt}", field="dt", value=dt)
+    require_check(motion.duration, dt, rb.dof, budget)
     parts: dict[str, list[FloatArray]] = {k: [] for k in ("t", "s", "move", "q", "qd", "qdd")}
     parts.update(twist=[], accel=[])
     dev_p: list[FloatArray] = []

@@ -22,12 +22,61 @@ from armtraj.timing.base import TimeScaling
 from armtraj.tolerances import CHECK_DT
 
 if TYPE_CHECKING:  # pragma: no cover
+    from armtraj.budget import Budget
     from armtraj.limits import Limits
     from armtraj.robot.model import Robot
     from armtraj.trajectory.check import CheckReport
     from armtraj.trajectory.sequence import TrajectorySequence
 
-__all__ = ["JointSample", "Trajectory", "TrajectorySample", "time_grid"]
+__all__ = [
+    "JointSample",
+    "SETPOINT_SECONDS",
+    "Trajectory",
+    "TrajectorySample",
+    "sample_bytes",
+    "time_grid",
+    "time_grid_count",
+    "time_grid_size",
+]
+
+#: Estimated time to sample one setpoint (joint states and tool kinematics), s; measured
+#: about 0.6 µs on this project's 2-core machines, kept with a margin.
+SETPOINT_SECONDS: float = 2e-6
+
+
+def sample_bytes(dof: int) -> int:
+    """Estimated peak memory of one row of a :class:`TrajectorySample`, bytes.
+
+    A row holds ``q``, ``qd``, ``qdd`` (``3 dof`` floats), the tool pose (16), twist and
+    acceleration (12), ``t``, ``s`` and ``move`` (3); the factor 2.5 covers the temporaries of
+    the sampling (per-move pieces, the kinematics).
+
+    Args:
+        dof: Number of joints.
+    """
+    return int(8 * (3 * dof + 31) * 2.5)
+
+
+def time_grid_size(duration: float, step: float, extra: int = 0) -> float:
+    """The number of times :func:`time_grid` returns, computed without making them.
+
+    Args:
+        duration: End time, s.
+        step: Spacing, s, > 0.
+        extra: Number of extra times.
+
+    Returns:
+        The count (``inf`` for a non-finite duration or step); a float, as it may not fit an
+        allocation.
+    """
+    h = float(step)
+    if not math.isfinite(h) or h <= 0:
+        raise ArmtrajError(
+            f"time step must be finite and > 0 s, got {step}", field="period", value=step
+        )
+    n = float(duration) / h
+    return n + 2.0 + extra if math.isfinite(n) else math.inf
+
 
 
 class JointSample(NamedTuple):
@@ -72,6 +121,31 @@ def _times(t: ArrayLike) -> FloatArray:
             f"time t must be a finite scalar or 1-D array, got shape {ta.shape}", field="t"
         )
     return ta
+
+
+def time_grid_count(duration: float, step: float) -> int:
+    """``time_grid(duration, step).size`` exactly, without making the grid.
+
+    Args:
+        duration: End time, s, finite and >= 0.
+        step: Spacing, s, finite and > 0.
+
+    Returns:
+        The number of times (a Python int: it may be far larger than any array).
+    """
+    h = float(step)
+    if not (math.isfinite(h) and h > 0 and math.isfinite(duration)):
+        raise ArmtrajError(
+            f"time step must be finite and > 0 s, got {step}", field="period", value=step
+        )
+    n = int(math.floor(duration / h + 1e-9))
+    thr = duration - 1e-12 * max(1.0, duration)
+    m = min(n + 1, max(0, math.ceil(thr / h)))  # k = 0 ... m - 1 have k h < thr
+    while m > 0 and (m - 1) * h >= thr:
+        m -= 1
+    while m < n + 1 and m * h < thr:
+        m += 1
+    return m + 1
 
 
 def time_grid(duration: float, step: float, extra: ArrayLike = ()) -> FloatArray:
@@ -121,12 +195,27 @@ class _TimedMotion(abc.ABC):
         """Number of joints."""
         return self.robot.dof
 
-    def setpoints(self, period: float) -> TrajectorySample:
+    def setpoints(self, period: float, *, budget: Budget | None = None) -> TrajectorySample:
         """Samples at the interpolation period, including ``t = duration`` exactly.
 
         Args:
             period: Interpolation period, s (the paper uses 0.1 s; controllers 1-12 ms).
+            budget: Memory and time budget (default :class:`~armtraj.budget.Budget()`); the
+                count ``duration / period`` is checked before anything is sampled.
+
+        Raises:
+            ArmtrajError: The period is not finite and > 0.
+            BudgetError: The setpoints would exceed the budget.
         """
+        from armtraj.budget import Budget
+
+        n = time_grid_size(self.duration, float(period))
+        (Budget() if budget is None else budget).require(
+            f"setpoints at the {period:g} s period over {self.duration:.6g} s", n,
+            bytes_per_sample=sample_bytes(self.dof), seconds_per_sample=SETPOINT_SECONDS,
+            cause="period",
+            hint="raise the period, or shorten the motion (its speed and limits set its duration)",
+        )
         return self.sample(time_grid(self.duration, period))
 
     def check(
@@ -135,13 +224,14 @@ class _TimedMotion(abc.ABC):
         *,
         dt: float = CHECK_DT,
         robot: Robot | None = None,
+        budget: Budget | None = None,
     ) -> CheckReport:
         """Independent dense check of every limit; see :func:`armtraj.trajectory.check.check`."""
         from armtraj.trajectory.check import check
 
         # Only the two concrete motions derive from this class; check() takes either.
         motion = cast("Trajectory | TrajectorySequence", self)
-        return check(motion, limits, dt=dt, robot=robot)
+        return check(motion, limits, dt=dt, robot=robot, budget=budget)
 
 
 class Trajectory(_TimedMotion):
