@@ -24,6 +24,7 @@ from armtraj.sim.simulate import (
     SCENARIO_BANDWIDTH_HZ,
     paper_joint_reference,
     paper_tracking_scenario,
+    scenario_controllers,
     scenario_payload,
     simulate,
 )
@@ -43,6 +44,7 @@ __all__ = [
     "paper_joint_reference",
     "paper_tracking_scenario",
     "robot_to_mjcf",
+    "scenario_controllers",
     "scenario_payload",
     "simulate",
     "tracking_metrics",

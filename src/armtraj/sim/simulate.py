@@ -58,6 +58,7 @@ __all__ = [
     "SIM_SECONDS_PER_TICK",
     "paper_joint_reference",
     "paper_tracking_scenario",
+    "scenario_controllers",
     "scenario_payload",
     "simulate",
     "simulation_budget",
@@ -71,13 +72,16 @@ CHECK_INTERVAL_S: float = 0.05
 #: Wall time between two progress reports of a long simulation, s.
 PROGRESS_INTERVAL_S: float = 1.0
 #: Memory one servo tick of a 6-joint run needs, bytes, from the reference arrays to the
-#: metrics (measured peak 2.3 KiB per tick with tracemalloc, with a margin); it scales with
-#: the number of joints.
-SIM_BYTES_PER_TICK: float = 3072.0
-#: Estimated wall time of one servo tick without its MuJoCo steps, s (the adaptive law on a
-#: loaded 2-core machine; the computed-torque loop takes about 6 µs).
-SIM_SECONDS_PER_TICK: float = 2.0e-5
-#: Estimated wall time of one MuJoCo step of the plant, s (about 4 µs measured for the PUMA).
+#: metrics: the peak measured with ``tracemalloc`` (adaptive controller, scenario disturbances,
+#: metrics included) is 3.26 KiB per tick, at 4 s and at 16 s; 4 KiB leaves a margin. It
+#: scales with the number of joints.
+SIM_BYTES_PER_TICK: float = 4096.0
+#: Estimated wall time of one servo tick beyond its MuJoCo steps, s: reference, controller,
+#: disturbances and metrics (measured 30-47 µs per tick for the PID, computed torque and
+#: adaptive runs on this project's loaded 2-core machine; 50 µs leaves a margin).
+SIM_SECONDS_PER_TICK: float = 5.0e-5
+#: Estimated wall time of one MuJoCo step of the plant, s (measured about 8 µs for the PUMA
+#: 560 on the same machine).
 SIM_SECONDS_PER_STEP: float = 8.0e-6
 
 
@@ -389,9 +393,10 @@ def _run(
         if why is not None:
             t_fault = float(t_all[k1 - 1])
             _log.info("divergence of %s at t = %.4g s: %s", name, t_fault, why)
+            when = " (while holding the start, before the motion)" if t_fault < 0 else ""
             raise SimulationError(
-                f"the tracking simulation with controller {name} diverged by t = {t_fault:.4g} s:"
-                f" {why}; lower the controller bandwidth or raise the servo rate",
+                f"the tracking simulation with controller {name} diverged by t = {t_fault:.4g} s"
+                f"{when}: {why}; lower the controller bandwidth or raise the servo rate",
                 t=t_fault, controller=name, reason=why, warnings=mj_warnings.count,
             )  # fmt: skip
         now = _time.perf_counter()
@@ -501,6 +506,45 @@ def paper_joint_reference(robot: Robot, duration: float = 4.0) -> JointReference
     return JointReference(qa, qb, duration)
 
 
+def scenario_controllers(
+    robot: Robot,
+    *,
+    q_tune: ArrayLike | None = None,
+    bandwidth_hz: float = SCENARIO_BANDWIDTH_HZ,
+) -> tuple[Controller, ...]:
+    """The five controllers of the README's tracking table, all at one loop crossover.
+
+    PID (at :func:`~armtraj.control.tuning.equivalent_pid_bandwidth` of ``bandwidth_hz``, so
+    that its loop crosses over where the others' do), PD + gravity, computed torque, adaptive
+    (Slotine-Li) and sliding mode at ``bandwidth_hz``, each tuned on ``robot``.
+
+    Args:
+        robot: The nominal model.
+        q_tune: ``(dof,)`` configuration of the inertia-based gains, rad (the start of the
+            motion in the scenario).
+        bandwidth_hz: Feedback bandwidth (the PD-type loops' natural frequency), Hz.
+
+    Returns:
+        ``(pid, pd_gravity, computed_torque, adaptive, sliding_mode)``.
+    """
+    from armtraj.control import (
+        AdaptiveController,
+        ComputedTorqueController,
+        PDGravityController,
+        PIDController,
+        SlidingModeController,
+    )
+    from armtraj.control.tuning import equivalent_pid_bandwidth
+
+    return (
+        PIDController(robot, bandwidth_hz=equivalent_pid_bandwidth(bandwidth_hz), q_tune=q_tune),
+        PDGravityController(robot, bandwidth_hz=bandwidth_hz, q_tune=q_tune),
+        ComputedTorqueController(robot, bandwidth_hz=bandwidth_hz),
+        AdaptiveController(robot, bandwidth_hz=bandwidth_hz, q_tune=q_tune),
+        SlidingModeController(robot, bandwidth_hz=bandwidth_hz, q_tune=q_tune),
+    )
+
+
 def paper_tracking_scenario(
     reference: Reference | None = None,
     *,
@@ -538,10 +582,9 @@ def paper_tracking_scenario(
         reference: The motion, e.g. the Table 1 time-optimal line as a ``Trajectory``; default
             :func:`paper_joint_reference`.
         robot: The nominal robot (default the built-in ``puma560``).
-        controllers: The controllers to run. Default: computed torque and adaptive with their
-            feedback at ``bandwidth_hz``, and the PID at
-            :func:`~armtraj.control.tuning.equivalent_pid_bandwidth` of it (the same open-loop
-            crossover frequency), all tuned on the nominal model at the start of the motion.
+        controllers: The controllers to run. Default: the five of the README's table,
+            :func:`scenario_controllers` at ``bandwidth_hz`` tuned on the nominal model at the
+            start of the motion.
         payload: The load attached at ``payload_time`` (default :func:`scenario_payload`).
         payload_time: When, s (default the middle of the motion).
         friction_factor: Unmodelled friction as a multiple of the nominal drive friction.
@@ -560,21 +603,14 @@ def paper_tracking_scenario(
     Returns:
         ``{controller name: TrackingResult}``.
     """
-    from armtraj.control import AdaptiveController, ComputedTorqueController, PIDController
-    from armtraj.control.tuning import equivalent_pid_bandwidth
     from armtraj.robot import load_robot
 
     nominal = load_robot("puma560") if robot is None else robot
     ref = paper_joint_reference(nominal) if reference is None else reference
     T = float(ref.duration)
     if controllers is None:
-        q_tune = np.asarray(ref.sample(0.0).q, dtype=float)[0]
-        controllers = (
-            PIDController(nominal, bandwidth_hz=equivalent_pid_bandwidth(bandwidth_hz),
-                          q_tune=q_tune),  # fmt: skip
-            ComputedTorqueController(nominal, bandwidth_hz=bandwidth_hz),
-            AdaptiveController(nominal, bandwidth_hz=bandwidth_hz, q_tune=q_tune),
-        )
+        q_tune = np.asarray(ref.sample(0.0).q, dtype=float).reshape(-1, nominal.dof)[0]
+        controllers = scenario_controllers(nominal, q_tune=q_tune, bandwidth_hz=bandwidth_hz)
     load = scenario_payload() if payload is None else payload
     disturbances: list[Disturbance] = [
         PayloadChange(0.5 * T if payload_time is None else payload_time, load),
