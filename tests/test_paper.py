@@ -1,4 +1,4 @@
-"""The paper's experiment (section 4, Table 1) end to end, without the tracking run."""
+"""The paper's experiment (section 4, Table 1) end to end, and the tracking of `reproduce`."""
 
 import math
 
@@ -63,3 +63,55 @@ def test_second_experiment_is_out_of_reach(results):
     # |P2| from the shoulder is 5.44 m and the PUMA 560 reaches under 0.9 m.
     assert sec.distance_m > math.hypot(*paper.P2) - 0.9
     assert "out of reach" in sec.message
+
+
+# ---------------------------------------------------------------------------- tracking (reproduce)
+_README_NAMES = {
+    "independent-joint PID": "pid",
+    "PD + gravity": "pd_gravity",
+    "computed torque": "computed_torque",
+    "adaptive": "adaptive",
+    "sliding mode": "sliding_mode",
+}
+
+
+def _readme_tracking_rows() -> dict[str, tuple[str, str, str]]:
+    """The README's tracking table: ``{controller: (position mm, velocity m/s, within)}``."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    head = "| controller | max position error (mm) | max velocity error (m/s) | within g_p"
+    lines = text[text.index(head):].splitlines()[2:]
+    rows = {}
+    for line in lines:
+        if not line.startswith("|"):
+            break
+        label, pos, vel, within = (c.strip() for c in line.strip("|").split("|"))
+        name = next(v for k, v in _README_NAMES.items() if label.startswith(k))
+        rows[name] = (pos, vel, within)
+    return rows
+
+
+@pytest.fixture(scope="module")
+def reproduce_tracking(tmp_path_factory):
+    """tracking.json as ``armtraj reproduce`` writes it."""
+    import json
+
+    from armtraj.report.paper_report import run_paper, write_paper_outputs
+
+    out = tmp_path_factory.mktemp("paper")
+    write_paper_outputs(run_paper(), out)
+    return json.loads((out / "tracking.json").read_text())
+
+
+def test_reproduce_tracking_holds_the_readme_table(reproduce_tracking):
+    """Every controller of the README's tracking table, with the numbers it prints."""
+    rows = _readme_tracking_rows()
+    got = reproduce_tracking["controllers"]
+    assert list(got) == list(rows) == list(_README_NAMES.values())
+    for name, (pos, vel, within) in rows.items():
+        m = got[name]
+        assert f"{m['max_position_error_mm']:.3f}" == pos, name
+        assert f"{m['max_velocity_error_m_s']:.4f}" == vel, name
+        assert ("yes" if m["passed"] else "no") == within and m["verdict"] == "PASS", name
+        assert m["settings"]["hold_time_s"] == 0.5 and m["settings"]["mujoco_warnings"] == 0

@@ -27,6 +27,7 @@ frequency.
 from __future__ import annotations
 
 import enum
+import logging
 import math
 from typing import NamedTuple
 
@@ -35,6 +36,8 @@ import numpy as np
 from armtraj._typing import ArrayLike, FloatArray
 from armtraj.errors import ArmtrajError
 from armtraj.robot.model import Robot
+
+_log = logging.getLogger(__name__)
 
 __all__ = [
     "DEFAULT_BANDWIDTH_HZ",
@@ -177,6 +180,8 @@ def tune_pd(
         J = np.ones(robot.dof)
     else:
         J = joint_inertia(robot, q)
+    _log.debug("tune_pd: %s at %.4g Hz (omega %.4g rad/s, zeta %g), J %s, units %s", robot.name,
+               bandwidth_hz, w, damping, np.round(J, 6).tolist(), units.value)  # fmt: skip
     return PDGains(_ro(J * w * w), _ro(2.0 * damping * J * w))
 
 
@@ -204,6 +209,8 @@ def tune_pid(
     w = natural_frequency(bandwidth_hz, damping)
     J = joint_inertia(robot, q)
     c = 2.0 * damping + 1.0
+    _log.debug("tune_pid: %s at %.4g Hz (omega %.4g rad/s, zeta %g), joint inertias %s",
+               robot.name, bandwidth_hz, w, damping, np.round(J, 6).tolist())  # fmt: skip
     return PIDGains(_ro(c * J * w * w), _ro(J * w**3), _ro(c * J * w))
 
 

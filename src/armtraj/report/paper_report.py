@@ -261,6 +261,25 @@ def _worst(rep: Any) -> str:
     return "" if w is None else f"{w.name} at {w.ratio:.4f}"
 
 
+def _tracking_options(run: PaperRun) -> dict[str, Any]:
+    """The tracking scenario's settings, for the report's table."""
+    from armtraj.control.tuning import equivalent_pid_bandwidth
+    from armtraj.sim.simulate import SCENARIO_BANDWIDTH_HZ
+
+    first = next(iter(run.tracking.values()))
+    return {
+        "scenario": "armtraj.sim.simulate.paper_tracking_scenario",
+        "controllers": list(run.tracking),
+        "bandwidth_hz": SCENARIO_BANDWIDTH_HZ,
+        "pid_bandwidth_hz (same loop crossover)": round(
+            equivalent_pid_bandwidth(SCENARIO_BANDWIDTH_HZ), 4
+        ),
+        "disturbances": [d.get("type", "") for d in first.disturbances],
+        "hold_time_s": first.settings.get("hold_time_s"),
+        "settle_time_s": first.settings.get("settle_time_s"),
+    }
+
+
 def write_paper_outputs(run: PaperRun, out: str | Path) -> dict[str, Any]:
     """Write summary.json, tracking.json, trajectory files, plots/ and report.html.
 
@@ -390,7 +409,7 @@ def write_paper_outputs(run: PaperRun, out: str | Path) -> dict[str, Any]:
             out,
             g_p=run.g_p,
             g_v=run.g_v,
-            options={"scenario": "armtraj.sim.simulate.paper_tracking_scenario"},
+            options=_tracking_options(run),
         )
         sections.extend(tsec)
     sec = summary["second_experiment"]
