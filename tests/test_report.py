@@ -17,6 +17,7 @@ from armtraj import load_robot
 from armtraj.errors import ArmtrajError
 from armtraj.limits import Limits
 from armtraj.report import (
+    MARKER,
     Image,
     MotionData,
     Section,
@@ -109,7 +110,8 @@ def test_atomic_output_dir_success_replaces_and_failure_leaves_nothing(tmp_path)
     assert (dest / "a.txt").read_text() == "first"  # untouched by the failed run
     with atomic_output_dir(dest) as tmp:
         (tmp / "b.txt").write_text("third")
-    assert sorted(p.name for p in dest.iterdir()) == ["b.txt"]  # replaced, not merged
+    # replaced, not merged (the marker file says the folder is an armtraj output)
+    assert sorted(p.name for p in dest.iterdir() if p.name != MARKER) == ["b.txt"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # no temporaries left
     (tmp_path / "file").write_text("x")
     with pytest.raises(ArmtrajError, match="not a folder"), atomic_output_dir(tmp_path / "file"):
@@ -128,14 +130,21 @@ def test_joint_figure_draws_the_limits_and_marks_active_samples():
             {float(line.get_ydata()[0]) for line in ax.get_lines() if line.get_linestyle() == "--"}
         )
         assert ys == [-0.5, 0.5]
-        assert "rad/s" in ax.get_ylabel() and "time [s]" in ax.get_xlabel()
+        assert "rad/s" in ax.get_ylabel()
+        assert ("time [s]" in ax.get_xlabel()) == (j >= 3)  # the lower row only
         on = np.abs(data.qd[:, j]) >= 0.5 * (1 - 1e-3)
         marked = [ln for ln in ax.get_lines() if ln.get_label() == "on limit (active)"]
         assert (len(marked) == 1) == bool(on.any())
         if on.any():
             np.testing.assert_allclose(marked[0].get_xdata(), data.t[on])
+    # One legend, outside every panel (below them), so it covers no curve.
+    assert all(ax.get_legend() is None for ax in axes) and len(fig.legends) == 1
     png = figure_png(fig)
     assert png.startswith(PNG_MAGIC)
+    fig.canvas.draw()
+    legend_box = fig.legends[0].get_window_extent()
+    for ax in axes:
+        assert not legend_box.overlaps(ax.get_window_extent())
     fig2 = plot_tool_speed(data, limits=Limits(dof=6, tool_speed=0.3))
     speed_ax = fig2.axes[0]
     np.testing.assert_allclose(

@@ -13,7 +13,7 @@ import numpy as np
 from armtraj._typing import FloatArray, frozen
 from armtraj.errors import ArmtrajError
 
-__all__ = ["ActiveConstraints", "MotionData"]
+__all__ = ["ActiveConstraints", "MotionData", "MoveDetail"]
 
 
 @dataclass(frozen=True)
@@ -130,3 +130,24 @@ class ActiveConstraints:
     active: tuple[str, ...]
     label: str = ""
     s_unit: str = ""
+
+
+@dataclass(frozen=True)
+class MoveDetail:
+    """One quantity of one move against time, for the figure of the moves closest to a limit.
+
+    Args:
+        t: ``(N,)`` time from the start of the program, s.
+        y: ``(N,)`` the quantity (signed for joint quantities), in ``unit``.
+        limit: Upper bound drawn in (``inf`` if none), in ``unit``.
+        limit_min: Lower bound drawn in (``-inf`` if none), in ``unit``.
+        unit: SI unit of ``y``.
+        label: The panel's title, e.g. ``"move 12 (lin, line 40): joint_velocity[2], 0.998"``.
+    """
+
+    t: FloatArray
+    y: FloatArray
+    limit: float
+    limit_min: float
+    unit: str
+    label: str

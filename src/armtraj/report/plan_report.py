@@ -2,47 +2,93 @@
 
 Everything here reads results computed by the library (the plan, the trajectory's samples, the
 dense ``CheckReport``s) and writes files; nothing is computed that the other layers compute.
+
+The outputs stay bounded for long programs (see ``docs/outputs.md``): the setpoint files are
+sampled and written :data:`SETPOINT_CHUNK` samples at a time; the figures are an overview of the
+whole motion (a min/max envelope beyond ``plots.PLOT_BINS`` samples) plus the
+:data:`WORST_MOVES` moves closest to a limit; the report's move table lists at most
+:data:`TABLE_MOVES` moves (the closest to a limit), summary.json all of them. Moves and joints are
+numbered from 1 everywhere a user reads them.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Collection, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from armtraj.errors import ArmtrajError
 from armtraj.limits import Limits
 from armtraj.program.plan import Plan
-from armtraj.report.data import ActiveConstraints, MotionData
-from armtraj.report.files import write_json, write_ros2_trajectory, write_trajectory_csv
+from armtraj.report.data import ActiveConstraints, MotionData, MoveDetail
+from armtraj.report.files import DEFAULT_FRAME_ID, SetpointWriter, write_json
 from armtraj.report.html import Image, Section, Table, figure_png, write_html
 from armtraj.report.plots import (
+    TOOL_RATES,
     plot_active_constraints,
     plot_joint_quantity,
+    plot_move_details,
     plot_tool_path_3d,
     plot_tool_speed,
     save_png,
 )
 from armtraj.robot.model import Robot
-from armtraj.tolerances import LIMIT_RTOL
+from armtraj.tolerances import LIMIT_RTOL, NOISE_RTOL
 
 __all__ = [
+    "OUTPUT_KINDS",
     "PLOT_SAMPLES",
+    "SETPOINT_CHUNK",
+    "TABLE_MOVES",
+    "WORST_MOVES",
     "active_constraints",
+    "hidden_quantities",
     "merged_peaks",
     "motion_data",
     "plan_sections",
     "plan_summary",
+    "setpoint_chunks",
+    "worst_moves",
     "write_plan_outputs",
 ]
 
-#: Samples over the whole motion used for the figures.
+#: What :func:`write_plan_outputs` can write: ``trajectory.csv``, ``trajectory_ros2.yaml``,
+#: ``summary.json`` (always written), ``plots/*.png`` and ``report.html``.
+OUTPUT_KINDS: tuple[str, ...] = ("csv", "ros2", "summary", "plots", "report")
+#: Samples over the whole motion used for the figures (at least; see :func:`_plot_samples`).
 PLOT_SAMPLES = 1500
+#: Figure samples per move of a long program, up to :data:`PLOT_MAX_SAMPLES` in all.
+PLOT_SAMPLES_PER_MOVE = 20
+#: Most samples of the overview figures (drawn as a min/max envelope).
+PLOT_MAX_SAMPLES = 50_000
+#: Samples of each move in the figure of the moves closest to a limit.
+DETAIL_SAMPLES = 800
+#: Setpoints sampled and written at a time.
+SETPOINT_CHUNK = 20_000
+#: Moves shown in detail (figure, active-constraint panels): the closest to a limit.
+WORST_MOVES = 3
+#: Most rows of the report's move table (the moves closest to a limit; summary.json has all).
+TABLE_MOVES = 25
+#: Most violations named in the report's overview line.
+LISTED_VIOLATIONS = 10
 #: Peak ratio from which a limit is shown as "at the limit" in the tables.
 NEAR_LIMIT = 0.98
+
+#: A callback taking (fraction done in [0, 1], a short label).
+Progress = Callable[[float, str], None]
+
+#: How the report defines the ratio column, once.
+RATIO_DEFINITION = (
+    "usage = peak / limit on the side of the peak (velocity, acceleration, torque: "
+    "max(x / upper, x / lower); tool rates: norm / limit); for the joint position, the share of "
+    "the half range used from its centre, |q - c| / h with c = (lower + upper) / 2 and "
+    "h = (upper - lower) / 2. 1 is on the limit, above 1 + LIMIT_RTOL fails."
+)
 
 
 def motion_data(robot: Robot, motion: Any, t: Any, *, torque: bool = True) -> MotionData:
@@ -75,10 +121,19 @@ def motion_data(robot: Robot, motion: Any, t: Any, *, torque: bool = True) -> Mo
     )
 
 
-def active_constraints(plan: Plan) -> list[ActiveConstraints]:
-    """The binding constraint along s of each time-optimal move (empty if none is optimal)."""
+def active_constraints(
+    plan: Plan, *, moves: Sequence[int] | None = None
+) -> list[ActiveConstraints]:
+    """The binding constraint along s of each time-optimal move (empty if none is optimal).
+
+    Args:
+        plan: The plan.
+        moves: 0-based indices of the moves to take (default all).
+    """
     out = []
-    for pm in plan.moves:
+    for i, pm in enumerate(plan.moves):
+        if moves is not None and i not in moves:
+            continue
         res = pm.optimal
         if res is None:
             continue
@@ -98,8 +153,8 @@ def merged_peaks(plan: Plan, checks: Sequence[Any]) -> list[Any]:
     """Per quantity and joint, the check entry with the largest ratio over all moves.
 
     Each move's report counts time from the move's start and calls the move 0; the entries
-    returned carry the program's move index and time. Entries without a limit are merged by the
-    largest ``|value|``. Order follows the first report's entries.
+    returned carry the program's 0-based move index (shown as ``move + 1``) and time. Entries
+    without a limit are merged by the largest ``|value|``. Order follows the first report's entries.
     """
     best: dict[tuple[str, int | None], Any] = {}
     order: list[tuple[str, int | None]] = []
@@ -119,23 +174,41 @@ def merged_peaks(plan: Plan, checks: Sequence[Any]) -> list[Any]:
     return [best[k] for k in order]
 
 
-def plan_summary(plan: Plan, checks: Sequence[Any], setpoints: MotionData) -> dict[str, Any]:
-    """The content of ``summary.json`` (SI units; unset limits are ``null``)."""
+def _entry_dict(e: Any) -> dict[str, Any]:
+    """A check entry as summary.json shows it: ``move`` is the move's number (from 1)."""
+    d = dict(e.to_dict())
+    d["move"] = int(e.move) + 1
+    return d
+
+
+def plan_summary(
+    plan: Plan, checks: Sequence[Any], n_setpoints: int | MotionData
+) -> dict[str, Any]:
+    """The content of ``summary.json`` (SI units; unset limits are ``null``; moves from 1).
+
+    Args:
+        plan: The plan.
+        checks: One dense ``CheckReport`` per move.
+        n_setpoints: Number of setpoints written (or the setpoints themselves).
+    """
+    n = int(n_setpoints.t.size) if isinstance(n_setpoints, MotionData) else int(n_setpoints)
     peaks = merged_peaks(plan, checks)
     deviation = [e for e in peaks if e.quantity.startswith("path_")]
     lim = plan.program.limits
+    hidden = hidden_quantities(peaks)
     return {
         "program": plan.program.name,
         "source": plan.program.source,
         "robot": plan.robot.name,
+        "joint_names": [j.name for j in plan.robot.joints],
         "duration_s": plan.duration,
         "compute_time_s": plan.compute_time,
         "period_s": plan.program.period,
-        "n_setpoints": int(setpoints.t.size),
+        "n_setpoints": n,
         "tolerances": {"g_p_m": plan.program.g_p, "g_v_m_s": plan.program.g_v},
         "moves": [
             {
-                "index": pm.move.index,
+                "number": pm.move.number,
                 "kind": pm.move.kind.value,
                 "name": pm.move.name,
                 "profile": pm.move.profile.value,
@@ -143,8 +216,10 @@ def plan_summary(plan: Plan, checks: Sequence[Any], setpoints: MotionData) -> di
                 "duration_s": pm.duration,
                 "compute_time_s": pm.compute_time,
                 "line": pm.move.line or None,
+                "worst": None if rep.worst is None else rep.worst.name,
+                "worst_ratio": None if rep.worst is None else float(rep.worst.ratio),
             }
-            for pm in plan.moves
+            for pm, rep in zip(plan.moves, checks, strict=True)
         ],
         "limits": {
             name: getattr(lim, name)
@@ -158,23 +233,80 @@ def plan_summary(plan: Plan, checks: Sequence[Any], setpoints: MotionData) -> di
                 "tool_angular_acceleration",
             )
         },
-        "peaks": [e.to_dict() for e in peaks if not e.quantity.startswith("path_")],
-        "path_deviation": {e.quantity: e.to_dict() for e in deviation},
+        "peaks": [
+            {**_entry_dict(e), "noise": (e.quantity, e.joint) in hidden}
+            for e in peaks
+            if not e.quantity.startswith("path_")
+        ],
+        "path_deviation": {e.quantity: _entry_dict(e) for e in deviation},
         "check": {
             "ok": all(c.ok for c in checks),
             "dt_s": checks[0].dt if checks else None,
             "n_samples": int(sum(c.n_samples for c in checks)),
             "violations": [
-                f"move {c_i}: {v.name}" for c_i, c in enumerate(checks) for v in c.violations
+                f"move {pm.move.number}: {v.name}"
+                for pm, c in zip(plan.moves, checks, strict=True)
+                for v in c.violations
             ],
         },
     }
 
 
-def _peak_rows(peaks: Sequence[Any]) -> Table:
+_JOINT_QUANTITIES = ("joint_velocity", "joint_acceleration", "joint_torque")
+_TOOL_GROUPS = (
+    ("tool_speed", "tool_angular_speed"),
+    ("tool_acceleration", "tool_angular_acceleration"),
+)
+
+
+def hidden_quantities(peaks: Sequence[Any]) -> set[tuple[str, int | None]]:
+    """``(quantity, joint)`` of the entries at numerical noise, left out of the report and plots.
+
+    An entry is noise when its peak ``|value|`` is at most ``NOISE_RTOL`` times its scale: the
+    largest of its own finite limit and the peaks of its kind (the same joint quantity over all
+    joints; the linear and angular tool rates of the same order). A quantity that does not move
+    and has no limit (scale 0) is hidden too. Joint positions and path deviations are never
+    hidden.
+
+    Args:
+        peaks: Check entries (e.g. :func:`merged_peaks`).
+    """
+    kind_of: dict[str, str] = {q: q for q in _JOINT_QUANTITIES}
+    for group in _TOOL_GROUPS:
+        for q in group:
+            kind_of[q] = group[0]
+    largest: dict[str, float] = {}
+    for e in peaks:
+        k = kind_of.get(e.quantity)
+        if k is not None:
+            largest[k] = max(largest.get(k, 0.0), abs(float(e.value)))
+    hidden = set()
+    for e in peaks:
+        k = kind_of.get(e.quantity)
+        if k is None:
+            continue
+        scale = largest[k]
+        if e.limited:
+            scale = max(scale, abs(float(e.limit)))
+        if abs(float(e.value)) <= NOISE_RTOL * scale:
+            hidden.add((e.quantity, e.joint))
+    return hidden
+
+
+def worst_moves(checks: Sequence[Any], n: int) -> list[int]:
+    """0-based indices of the ``n`` moves closest to (or over) a limit, closest first.
+
+    A move's closeness is its check's largest limited ratio; moves with nothing limited come
+    last (ties keep the program's order).
+    """
+    score = [(-(c.worst.ratio if c.worst is not None else -1.0), i) for i, c in enumerate(checks)]
+    return [i for _, i in sorted(score)[:n]]
+
+
+def _peak_rows(peaks: Sequence[Any], hidden: set[tuple[str, int | None]]) -> Table:
     rows, status = [], []
     for e in peaks:
-        if not e.limited and e.quantity.startswith("path_"):
+        if e.quantity.startswith("path_") or (e.quantity, e.joint) in hidden:
             continue
         rows.append(
             [
@@ -185,7 +317,7 @@ def _peak_rows(peaks: Sequence[Any]) -> Table:
                 e.limit,
                 e.ratio if e.limited else None,
                 e.t,
-                e.move,
+                e.move + 1,
             ]
         )
         if not e.limited:
@@ -197,10 +329,10 @@ def _peak_rows(peaks: Sequence[Any]) -> Table:
         else:
             status.append("ok")
     return Table(
-        header=["quantity", "joint", "unit", "peak", "limit", "peak / limit", "at t [s]", "move"],
+        header=["quantity", "joint", "unit", "peak", "limit", "usage", "at t [s]", "move"],
         rows=rows,
-        caption="Limits: the peak of every limited quantity over the dense check "
-        "(green: within, amber: at the limit, red: above)",
+        caption="Limits: the peak of every quantity over the dense check, its limit (on the "
+        "side of the peak) and its usage (green: within, amber: at the limit, red: above)",
         status=status,
     )
 
@@ -210,62 +342,206 @@ def _limits_for_plots(plan: Plan) -> Limits:
     return plan.program.limits
 
 
-def plan_figures(plan: Plan, dense: MotionData) -> list[tuple[str, str, Any]]:
-    """``(file name, caption, figure)`` of every figure of a plan."""
+def _plot_samples(plan: Plan) -> int:
+    """Samples of the overview figures: :data:`PLOT_SAMPLES`, more for many moves, bounded."""
+    return int(min(PLOT_MAX_SAMPLES, max(PLOT_SAMPLES, PLOT_SAMPLES_PER_MOVE * len(plan.moves))))
+
+
+_ATTR = {
+    "joint_position": "q",
+    "joint_velocity": "qd",
+    "joint_acceleration": "qdd",
+    "joint_torque": "tau",
+}
+
+
+def move_details(plan: Plan, checks: Sequence[Any], moves: Sequence[int]) -> list[MoveDetail]:
+    """For each given move (0-based), its closest-to-limit quantity sampled over the move.
+
+    Args:
+        plan: The plan.
+        checks: One dense ``CheckReport`` per move.
+        moves: 0-based move indices.
+    """
+    robot = plan.robot
+    out = []
+    for i in moves:
+        pm, w = plan.moves[i], checks[i].worst
+        if w is None:
+            continue
+        t = pm.t_start + np.linspace(0.0, pm.duration, DETAIL_SAMPLES)
+        data = motion_data(robot, plan.trajectory, t, torque=w.quantity == "joint_torque")
+        lim = pm.move.limits
+        if w.quantity in _ATTR:
+            j = int(w.joint) - 1
+            y = np.asarray(getattr(data, _ATTR[w.quantity]))[:, j]
+            if w.quantity == "joint_position":
+                hi, lo = float(robot.q_upper[j]), float(robot.q_lower[j])
+            else:
+                hi = float(np.asarray(getattr(lim, w.quantity))[j])
+                lo = float(np.asarray(getattr(lim, w.quantity + "_min"))[j])
+        else:
+            y = np.asarray(getattr(data, w.quantity))
+            hi, lo = float(w.limit), -math.inf
+        out.append(
+            MoveDetail(
+                t=data.t,
+                y=y,
+                limit=hi,
+                limit_min=lo,
+                unit=w.unit,
+                label=f"{pm.move.label}: {w.name}, usage {w.ratio:.4g}",
+            )
+        )
+    return out
+
+
+def _figure_specs(
+    plan: Plan,
+    checks: Sequence[Any],
+    dense: MotionData,
+    hidden: set[tuple[str, int | None]],
+) -> list[tuple[str, str, Callable[[], Any]]]:
+    """``(file name, caption, figure builder)`` of every figure of a plan."""
     robot = plan.robot
     lim = _limits_for_plots(plan)
-    figs: list[tuple[str, str, Any]] = [
+    n_moves = len(plan.moves)
+    specs: list[tuple[str, str, Callable[[], Any]]] = [
         (
             "joint_position.png",
-            "Joint angles against time, position limits dashed; dotted lines separate moves.",
-            plot_joint_quantity(
+            "Joint angles against time, position limits dashed"
+            + ("; dotted lines separate moves." if 1 < n_moves <= 40 else "."),
+            lambda: plot_joint_quantity(
                 dense,
                 "position",
                 q_lower=np.asarray(robot.q_lower),
                 q_upper=np.asarray(robot.q_upper),
             ),
-        ),
-        (
-            "joint_velocity.png",
-            "Joint velocities with the program's limits (a move may tighten them; the limits table "
-            "uses each move's own); red dots mark samples on a limit.",
-            plot_joint_quantity(dense, "velocity", limits=lim),
-        ),
-        (
-            "joint_acceleration.png",
-            "Joint accelerations with their limits; red dots mark samples on a limit.",
-            plot_joint_quantity(dense, "acceleration", limits=lim),
-        ),
+        )
     ]
+    kinds = [
+        ("velocity", "joint_velocity", "Joint velocities with the program's limits (a move may "
+         "tighten them; the limits table uses each move's own); red dots mark samples on a limit."),
+        ("acceleration", "joint_acceleration", "Joint accelerations with their limits; red dots "
+         "mark samples on a limit."),
+    ]  # fmt: skip
     if dense.tau is not None:
-        figs.append(
+        kinds.append(
+            ("torque", "joint_torque", "Joint torques (inverse dynamics, with friction and "
+             "payload) and torque limits.")
+        )  # fmt: skip
+    for quantity, name, caption in kinds:
+        values = np.asarray(getattr(dense, _ATTR[name]))
+        scale = float(np.max(np.abs(values))) if values.size else 0.0
+        js = [
+            j
+            for j in range(dense.dof)
+            if (name, j + 1) not in hidden
+            and float(np.max(np.abs(values[:, j]))) > NOISE_RTOL * scale
+        ]
+        if not js:
+            continue
+        note = "" if len(js) == dense.dof else (
+            f" Joints {', '.join(str(j + 1) for j in range(dense.dof) if j not in js)} "
+            "are left out: at numerical noise."
+        )  # fmt: skip
+        specs.append(
             (
-                "joint_torque.png",
-                "Joint torques (inverse dynamics, with friction and payload) and torque limits.",
-                plot_joint_quantity(dense, "torque", limits=lim),
+                f"joint_{quantity}.png",
+                caption + note,
+                functools.partial(plot_joint_quantity, dense, quantity, limits=lim, joints=js),
             )
         )
-    figs.append(
+    rates = [r[0] for r in TOOL_RATES if (r[0], None) not in hidden]
+    if rates:
+        left_out = [r[0] for r in TOOL_RATES if r[0] not in rates]
+        specs.append(
+            (
+                "tool_speed.png",
+                "Tool speed and acceleration, linear and angular, with the Cartesian limits."
+                + (f" Left out (numerical noise): {', '.join(left_out)}." if left_out else ""),
+                lambda: plot_tool_speed(dense, limits=lim, quantities=rates),
+            )
+        )
+    specs.append(
         (
-            "tool_speed.png",
-            "Tool speed and acceleration, linear and angular, with the Cartesian limits.",
-            plot_tool_speed(dense, limits=lim),
+            "tool_path_3d.png",
+            "The tool path in 3D, coloured by speed.",
+            lambda: plot_tool_path_3d(dense),
         )
     )
-    figs.append(
-        ("tool_path_3d.png", "The tool path in 3D, coloured by speed.", plot_tool_path_3d(dense))
-    )
-    active = active_constraints(plan)
-    if active:
-        figs.append(
+    worst = worst_moves(checks, WORST_MOVES)
+    if n_moves > WORST_MOVES:
+        specs.append(
+            (
+                "worst_moves.png",
+                f"The {len(worst)} moves closest to a limit (of {n_moves}), each over its own "
+                "time, with the quantity that comes closest and its limit.",
+                lambda: plot_move_details(move_details(plan, checks, worst)),
+            )
+        )
+    optimal = [i for i in range(n_moves) if plan.moves[i].optimal is not None]
+    if optimal:
+        picked = optimal
+        if len(optimal) > WORST_MOVES:
+            closest = worst_moves([checks[i] for i in optimal], WORST_MOVES)
+            picked = sorted(optimal[k] for k in closest)
+        active = active_constraints(plan, moves=picked)
+        what = (
+            "the time-optimal moves"
+            if len(picked) == len(optimal)
+            else f"the {len(picked)} time-optimal moves closest to a limit (of {len(optimal)})"
+        )
+        specs.append(
             (
                 "active_constraints.png",
-                "Path speed ṡ along s of the time-optimal moves; each band names the binding "
-                "constraint.",
-                plot_active_constraints(active),
+                f"Path speed ṡ along s of {what}; each band names the binding constraint.",
+                lambda: plot_active_constraints(active),
             )
         )
-    return figs
+    return specs
+
+
+def plan_figures(
+    plan: Plan, dense: MotionData, checks: Sequence[Any] | None = None
+) -> list[tuple[str, str, Any]]:
+    """``(file name, caption, figure)`` of every figure of a plan.
+
+    Args:
+        plan: The plan.
+        dense: The motion sampled for the figures.
+        checks: One dense ``CheckReport`` per move (default: :meth:`Plan.check`), for the
+            quantities at noise and the moves closest to a limit.
+    """
+    reps = plan.check() if checks is None else checks
+    hidden = hidden_quantities(merged_peaks(plan, reps))
+    return [(n, c, build()) for n, c, build in _figure_specs(plan, reps, dense, hidden)]
+
+
+def _moves_table(summary: dict[str, Any]) -> list[Any]:
+    moves = summary["moves"]
+    header = ["move", "kind", "name", "profile", "start [s]", "duration [s]", "line",
+              "closest limit", "usage"]  # fmt: skip
+    shown = moves
+    blocks: list[Any] = []
+    if len(moves) > TABLE_MOVES:
+        order = sorted(
+            range(len(moves)),
+            key=lambda i: (-(moves[i]["worst_ratio"] if moves[i]["worst_ratio"] is not None
+                             else -1.0), i),
+        )[:TABLE_MOVES]  # fmt: skip
+        shown = [moves[i] for i in order]
+        blocks.append(
+            f"{len(moves)} moves: the {TABLE_MOVES} closest to a limit are listed, closest "
+            "first; summary.json lists every move."
+        )
+    rows = [
+        [m["number"], m["kind"], m["name"], m["profile"], m["t_start_s"], m["duration_s"],
+         m["line"], m["worst"] or "", m["worst_ratio"]]
+        for m in shown
+    ]  # fmt: skip
+    blocks.append(Table(header=header, rows=rows))
+    return blocks
 
 
 def plan_sections(
@@ -274,9 +550,16 @@ def plan_sections(
     summary: dict[str, Any],
     figures: Sequence[tuple[str, str, bytes]],
 ) -> list[Section]:
-    """The report sections of a plan: summary, moves, limits, deviation and figures."""
+    """The report sections of a plan: summary, moves, limits, deviation and figures.
+
+    Moves and joints are numbered from 1. Without figures there is no figure section.
+    """
     prog = plan.program
     ok = summary["check"]["ok"]
+    violations = summary["check"]["violations"]
+    listed = ", ".join(violations[:LISTED_VIOLATIONS])
+    if len(violations) > LISTED_VIOLATIONS:
+        listed += f" and {len(violations) - LISTED_VIOLATIONS} more (summary.json)"
     overview = Table(
         header=["item", "value"],
         rows=[
@@ -288,36 +571,27 @@ def plan_sections(
             ["setpoint period [s]", prog.period],
             ["setpoints", summary["n_setpoints"]],
             ["compute time [s]", plan.compute_time],
-            [
-                "dense check",
-                "passed" if ok else "FAILED: " + ", ".join(summary["check"]["violations"]),
-            ],
+            ["dense check", "passed" if ok else "FAILED: " + listed],
         ],
         status=["", "", "", "", "", "", "", "", "ok" if ok else "bad"],
     )
-    moves = Table(
-        header=["move", "kind", "name", "profile", "start [s]", "duration [s]", "line"],
-        rows=[
-            [
-                m["index"],
-                m["kind"],
-                m["name"],
-                m["profile"],
-                m["t_start_s"],
-                m["duration_s"],
-                m["line"],
-            ]
-            for m in summary["moves"]
-        ],
-    )
+    peaks = merged_peaks(plan, checks)
+    hidden = hidden_quantities(peaks)
+    limit_blocks: list[Any] = [RATIO_DEFINITION, _peak_rows(peaks, hidden)]
+    if hidden:
+        names = ", ".join(sorted(q if j is None else f"{q}[{j}]" for q, j in hidden))
+        limit_blocks.append(
+            f"Left out as numerical noise (peak at most {NOISE_RTOL:g} of the quantity's "
+            f"scale; armtraj.tolerances.NOISE_RTOL): {names}. summary.json keeps them "
+            '("noise": true).'
+        )
     dev_rows = []
     for q, e in summary["path_deviation"].items():
         dev_rows.append([q, e["value"], e["limit"], e["unit"], e["move"], e["t"]])
-    blocks: list[Any] = [overview]
     sections = [
-        Section("Summary", blocks),
-        Section("Moves", [moves]),
-        Section("Limits", [_peak_rows(merged_peaks(plan, checks))]),
+        Section("Summary", [overview]),
+        Section("Moves", _moves_table(summary)),
+        Section("Limits", limit_blocks),
     ]
     if dev_rows:
         sections.append(
@@ -333,8 +607,82 @@ def plan_sections(
                 ],
             )
         )
-    sections.append(Section("Figures", [Image(png, cap) for _, cap, png in figures]))
+    if figures:
+        sections.append(Section("Figures", [Image(png, cap) for _, cap, png in figures]))
     return sections
+
+
+def setpoint_chunks(duration: float, period: float, chunk: int = SETPOINT_CHUNK) -> Iterator[Any]:
+    """The setpoint times of :func:`armtraj.trajectory.trajectory.time_grid`, in blocks.
+
+    Concatenated, the blocks are ``time_grid(duration, period)``: ``0, period, 2 period, ...``
+    and ``duration`` exactly, without holding them all.
+
+    Args:
+        duration: The motion's duration, s.
+        period: The setpoint period, s, > 0.
+        chunk: Most times per block.
+
+    Yields:
+        ``(n,)`` increasing times, s; the last block ends with ``duration``.
+    """
+    h = float(period)
+    if not math.isfinite(h) or h <= 0:
+        raise ArmtrajError(
+            f"time step must be finite and > 0 s, got {period}", field="period", value=period
+        )
+    if chunk < 1:
+        raise ArmtrajError(f"setpoint chunk must be >= 1, got {chunk}", field="chunk", value=chunk)
+    n = int(math.floor(duration / h + 1e-9))
+    end = duration - 1e-12 * max(1.0, duration)
+    for k0 in range(0, n + 1, chunk):
+        t = np.arange(k0, min(k0 + chunk, n + 1)) * h
+        t = t[t < end]
+        last = k0 + chunk > n
+        if last:
+            t = np.concatenate([t, [duration]])
+        if t.size:
+            yield t
+
+
+class _Stages:
+    """Maps each stage's own progress in [0, 1] onto its share of the whole, never backwards."""
+
+    def __init__(self, progress: Progress | None, weights: dict[str, float]) -> None:
+        self._progress = progress
+        total = sum(weights.values()) or 1.0
+        self._start: dict[str, float] = {}
+        self._share: dict[str, float] = {}
+        acc = 0.0
+        for name, w in weights.items():
+            self._start[name] = acc / total
+            self._share[name] = w / total
+            acc += w
+        self._last = 0.0
+
+    def __call__(self, stage: str, fraction: float, label: str) -> None:
+        if self._progress is None:
+            return
+        f = self._start[stage] + self._share[stage] * min(max(fraction, 0.0), 1.0)
+        self._last = max(self._last, f)
+        self._progress(self._last, label)
+
+
+def _kinds(outputs: Collection[str] | None) -> frozenset[str]:
+    if outputs is None:
+        return frozenset(OUTPUT_KINDS)
+    if isinstance(outputs, str):
+        outputs = [outputs]
+    kinds = frozenset(outputs)
+    unknown = sorted(kinds - set(OUTPUT_KINDS))
+    if unknown:
+        raise ArmtrajError(
+            f"unknown output kind {', '.join(map(repr, unknown))}; "
+            f"choose from {', '.join(OUTPUT_KINDS)}",
+            field="outputs",
+            value=unknown,
+        )
+    return kinds | {"summary"}
 
 
 def write_plan_outputs(
@@ -345,8 +693,15 @@ def write_plan_outputs(
     extra_sections: Sequence[Section] = (),
     extra_summary: dict[str, Any] | None = None,
     title: str | None = None,
+    outputs: Collection[str] | None = None,
+    frame_id: str = DEFAULT_FRAME_ID,
+    progress: Progress | None = None,
+    chunk: int = SETPOINT_CHUNK,
 ) -> dict[str, Any]:
     """Write trajectory.csv, trajectory_ros2.yaml, summary.json, plots/ and report.html.
+
+    The setpoint files are sampled and written ``chunk`` setpoints at a time. See
+    ``docs/outputs.md`` for every file.
 
     Args:
         plan: The planned program.
@@ -355,46 +710,81 @@ def write_plan_outputs(
         extra_sections: Further report sections (e.g. tracking), after the plan's.
         extra_summary: Keys added to summary.json.
         title: Report title (default: the program's name).
+        outputs: Which of :data:`OUTPUT_KINDS` to write (default all); summary.json is always
+            written. Without ``"plots"`` the report has tables only.
+        frame_id: The ROS 2 header's ``frame_id``.
+        progress: Called with (fraction done in [0, 1], label) after each block of setpoints
+            and each figure.
+        chunk: Setpoints sampled and written at a time.
 
     Returns:
         The summary written to summary.json.
+
+    Raises:
+        ArmtrajError: An unknown output kind.
     """
+    kinds = _kinds(outputs)
     out = Path(out)
     robot = plan.robot
-    setpoints = motion_data(robot, plan.trajectory, _setpoint_times(plan), torque=True)
-    write_trajectory_csv(out / "trajectory.csv", setpoints)
-    write_ros2_trajectory(out / "trajectory_ros2.yaml", setpoints)
-    summary = plan_summary(plan, checks, setpoints)
+    n_est = max(1, int(plan.duration / plan.program.period) + 1)
+    stream = bool(kinds & {"csv", "ros2"})
+    n_figs = 9 if "plots" in kinds else 0
+    # Weights in units of about one figure's time: a block of SETPOINT_CHUNK setpoints costs
+    # about as much as three figures.
+    stages = _Stages(
+        progress,
+        {
+            "setpoints": 3.0 * n_est / SETPOINT_CHUNK if stream else 0.0,
+            "plots": float(n_figs),
+            "report": 0.5 if "report" in kinds else 0.0,
+        },
+    )
+    n_setpoints = 0
+    if stream:
+        with SetpointWriter(
+            out / "trajectory.csv" if "csv" in kinds else None,
+            out / "trajectory_ros2.yaml" if "ros2" in kinds else None,
+            dof=robot.dof,
+            joint_names=[j.name for j in robot.joints],
+            frame_id=frame_id,
+        ) as writer:
+            for t in setpoint_chunks(plan.duration, plan.program.period, chunk):
+                block = motion_data(robot, plan.trajectory, t, torque="ros2" in kinds)
+                writer.write(block)
+                stages("setpoints", writer.n_samples / n_est, "writing setpoints")
+            n_setpoints = writer.n_samples
+    else:
+        n_setpoints = sum(t.size for t in setpoint_chunks(plan.duration, plan.program.period))
+    summary = plan_summary(plan, checks, n_setpoints)
     if extra_summary:
         summary.update(extra_summary)
     write_json(out / "summary.json", summary)
-    dense = motion_data(robot, plan.trajectory, np.linspace(0.0, plan.duration, PLOT_SAMPLES))
-    plots = out / "plots"
-    plots.mkdir(exist_ok=True)
-    pngs = []
-    for name, caption, fig in plan_figures(plan, dense):
-        save_png(fig, plots / name)
-        pngs.append((name, caption, (plots / name).read_bytes()))
-    sections = plan_sections(plan, checks, summary, pngs) + list(extra_sections)
-    write_html(
-        out / "report.html",
-        title or f"armtraj plan: {plan.program.name}",
-        sections,
-        subtitle=f"{plan.robot.name}, {len(plan.moves)} moves, {plan.duration:.4g} s",
-    )
+    pngs: list[tuple[str, str, bytes]] = []
+    if "plots" in kinds:
+        n_dense = _plot_samples(plan)
+        dense = motion_data(robot, plan.trajectory, np.linspace(0.0, plan.duration, n_dense))
+        hidden = hidden_quantities(merged_peaks(plan, checks))
+        specs = _figure_specs(plan, checks, dense, hidden)
+        plots = out / "plots"
+        plots.mkdir(exist_ok=True)
+        for k, (name, caption, build) in enumerate(specs):
+            stages("plots", k / len(specs), f"drawing {name}")
+            save_png(build(), plots / name)
+            pngs.append((name, caption, (plots / name).read_bytes()))
+        stages("plots", 1.0, "figures drawn")
+    if "report" in kinds:
+        stages("report", 0.0, "writing report.html")
+        sections = plan_sections(plan, checks, summary, pngs) + list(extra_sections)
+        write_html(
+            out / "report.html",
+            title or f"armtraj plan: {plan.program.name}",
+            sections,
+            subtitle=f"{plan.robot.name}, {len(plan.moves)} moves, {plan.duration:.4g} s",
+        )
+    stages("report", 1.0, "outputs written")
     return summary
-
-
-def _setpoint_times(plan: Plan) -> Any:
-    from armtraj.trajectory.trajectory import time_grid
-
-    return time_grid(plan.duration, plan.program.period)
 
 
 def figure_bytes(fig: Any) -> bytes:
     """PNG bytes of a figure (re-exported for the CLI's extra sections)."""
     return figure_png(fig)
-
-
-def _finite(x: float) -> float | None:
-    return x if math.isfinite(x) else None

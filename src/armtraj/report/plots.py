@@ -20,12 +20,18 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from armtraj._typing import FloatArray
+from armtraj.errors import ArmtrajError
 from armtraj.limits import Limits
-from armtraj.report.data import ActiveConstraints, MotionData
+from armtraj.report.data import ActiveConstraints, MotionData, MoveDetail
 
 __all__ = [
+    "MAX_BOUNDARIES",
+    "PATH_SEGMENTS",
+    "PLOT_BINS",
+    "TOOL_RATES",
     "TrackingSeries",
     "plot_active_constraints",
+    "plot_move_details",
     "plot_joint_quantity",
     "plot_tool_path_3d",
     "plot_tool_speed",
@@ -38,6 +44,7 @@ __all__ = [
 _RC: dict[str, Any] = {
     "font.size": 9,
     "axes.titlesize": 10,
+    "axes.titley": 1.0,  # a fixed title position: no layout pass per axes to place it
     "axes.labelsize": 9,
     "legend.fontsize": 8,
     "xtick.labelsize": 8,
@@ -49,14 +56,20 @@ _RC: dict[str, Any] = {
     "axes.spines.top": False,
     "axes.spines.right": False,
     "figure.dpi": 110,
-    "savefig.dpi": 130,
-    "savefig.bbox": "tight",
+    "savefig.dpi": 100,
     "axes.prop_cycle": cycler(
         color=["#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf"]
     ),
 }
 _LIMIT: dict[str, Any] = {"color": "#d62728", "linestyle": "--", "linewidth": 1.0}
 _ACTIVE_TOL = 1e-3  # a sample within 0.1 % of its limit is drawn as "on the limit"
+
+#: Time bins of a trace: a longer series is drawn as each bin's min and max (``_trace``).
+PLOT_BINS = 1000
+#: Move boundaries are drawn as dotted lines for at most this many moves.
+MAX_BOUNDARIES = 40
+#: Segments of the 3D tool path at most.
+PATH_SEGMENTS = 600
 
 _QUANTITY = {
     # name: (label, unit for revolute joints, data attribute, Limits field or None)
@@ -75,22 +88,125 @@ def style() -> Iterator[None]:
 
 
 def _figure(w: float, h: float) -> Figure:
+    """A figure laid out by Matplotlib's constrained layout (for figures of one or two axes)."""
     fig = Figure(figsize=(w, h), layout="constrained")
     FigureCanvasAgg(fig)
     return fig
 
 
+def _panels(
+    nrows: int,
+    ncols: int,
+    *,
+    panel: tuple[float, float] = (3.1, 1.9),
+    title: bool = False,
+    legend: bool = True,
+    sharex: bool = True,
+) -> tuple[Figure, np.ndarray]:
+    """A figure of ``nrows x ncols`` panels with fixed margins, in inches.
+
+    Fixed margins cost one drawing pass when saved; constrained layout and a tight bounding box
+    each cost more passes (for a figure of six panels, about half the time of saving it). The
+    margins leave room for tick labels, a short y label, a panel title, the figure title and one
+    figure legend below the panels (outside every axes, so it never covers a curve).
+
+    Returns:
+        The figure and the ``(nrows, ncols)`` array of axes.
+    """
+    w, h = panel
+    left, right, gap_x, gap_y = 0.62, 0.15, 0.62, 0.5
+    top = 0.3 + (0.28 if title else 0.0)
+    bottom = 0.45 + (0.3 if legend else 0.0)
+    width = left + right + ncols * w + (ncols - 1) * gap_x
+    height = top + bottom + nrows * h + (nrows - 1) * gap_y
+    fig = Figure(figsize=(width, height))
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(
+        nrows,
+        ncols,
+        squeeze=False,
+        sharex=sharex,
+        gridspec_kw={
+            "left": left / width,
+            "right": 1.0 - right / width,
+            "top": 1.0 - top / height,
+            "bottom": bottom / height,
+            "wspace": gap_x / w,
+            "hspace": gap_y / h,
+        },
+    )
+    for ax in axes.flat:
+        ax.locator_params(nbins=4)  # fewer ticks: each costs more to draw than a curve
+    return fig, axes
+
+
+def _figure_legend(fig: Figure, axes: Sequence[Any], *, ncol: int = 6) -> None:
+    """One legend for the figure, under the panels: each label once, from every axes."""
+    handles: dict[str, Any] = {}
+    for ax in axes:
+        for hd, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(lab, hd)
+    if handles:
+        fig.legend(
+            list(handles.values()),
+            list(handles),
+            loc="lower center",
+            bbox_to_anchor=(0.5, 0.0),
+            ncol=min(ncol, len(handles)),
+            frameon=False,
+        )
+
+
 def save_png(fig: Figure, path: str | Path) -> None:
-    """Write a figure as PNG."""
+    """Write a figure as PNG (one drawing pass for the fixed-margin figures of this module)."""
     with style():
         fig.savefig(path, format="png")
 
 
-def _move_boundaries(ax: object, data: MotionData) -> None:
+def _trace(ax: Any, t: FloatArray, y: FloatArray, **kw: Any) -> Any:
+    """Plot ``y(t)``; beyond ``2 PLOT_BINS`` samples, as the min and max of each of ``PLOT_BINS``.
+
+    The min/max trace draws the same picture as every sample at the figure's resolution (each
+    bin is narrower than a pixel column), with a bounded number of points.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if t.size > 2 * PLOT_BINS:
+        m = math.ceil(t.size / PLOT_BINS)  # samples per bin
+        nb = math.ceil(t.size / m)
+        padded = np.concatenate([y, np.full(nb * m - y.size, y[-1])]).reshape(nb, m)
+        base = np.arange(nb) * m
+        i_lo = np.minimum(base + np.argmin(padded, axis=1), t.size - 1)
+        i_hi = np.minimum(base + np.argmax(padded, axis=1), t.size - 1)
+        idx = np.column_stack([np.minimum(i_lo, i_hi), np.maximum(i_lo, i_hi)]).ravel()
+        t, y = t[idx], y[idx]
+    return ax.plot(t, y, **kw)
+
+
+def _thin(idx: np.ndarray, t: FloatArray) -> np.ndarray:
+    """At most ``PLOT_BINS`` of the sample indices ``idx``: one per time bin of the figure."""
+    if idx.size <= PLOT_BINS:
+        return idx
+    span = float(t[-1] - t[0]) or 1.0
+    bins = np.floor((t[idx] - t[0]) / span * PLOT_BINS).astype(int)
+    _, first = np.unique(bins, return_index=True)
+    return idx[first]
+
+
+def _move_boundaries(ax: Any, data: MotionData) -> None:
+    """Dotted lines where one move ends and the next begins, for up to ``MAX_BOUNDARIES`` moves."""
     move = np.asarray(data.move)
     k = np.flatnonzero(np.diff(move)) + 1
-    for t in data.t[k]:
-        ax.axvline(t, color="0.6", linewidth=0.7, linestyle=":")  # type: ignore[attr-defined]
+    if 0 < k.size <= MAX_BOUNDARIES:
+        ax.vlines(
+            data.t[k],
+            0.0,
+            1.0,
+            transform=ax.get_xaxis_transform(),
+            color="0.6",
+            linewidth=0.7,
+            linestyle=":",
+        )
 
 
 def plot_joint_quantity(
@@ -106,31 +222,37 @@ def plot_joint_quantity(
 ) -> Figure:
     """One panel per joint of a joint quantity against time, its limits dashed.
 
+    Long motions are drawn as the min/max envelope of their samples (see ``PLOT_BINS``); move
+    boundaries are drawn for up to ``MAX_BOUNDARIES`` moves. One legend under the panels.
+
     Args:
         data: The sampled motion.
         quantity: ``"position"``, ``"velocity"``, ``"acceleration"`` or ``"torque"``.
         limits: Velocity, acceleration and torque bounds drawn in.
         q_lower: ``(dof,)`` lower position limits drawn on the position panels, rad.
         q_upper: ``(dof,)`` upper position limits, rad.
-        joints: 0-based joints to draw (default all).
-        title: Figure title.
+        joints: 0-based joints to draw (default all); panels are titled from 1.
+        title: Figure title (default the quantity's name).
         mark_active: Mark the samples where the quantity is on its limit.
     """
     label, unit, attr, field = _QUANTITY[quantity]
     values = getattr(data, attr)
     if values is None:
-        raise ValueError(f"plot_joint_quantity: the motion data has no {quantity}")
+        raise ArmtrajError(f"plot_joint_quantity: the motion data has no {quantity}")
     js = list(range(data.dof)) if joints is None else list(joints)
+    if not js:
+        raise ArmtrajError(f"plot_joint_quantity: no joint to draw for {quantity}")
     ncols = min(3, len(js))
     nrows = math.ceil(len(js) / ncols)
     with style():
-        fig = _figure(3.3 * ncols, 2.3 * nrows)
-        axes = fig.subplots(nrows, ncols, squeeze=False, sharex=True)
+        fig, axes = _panels(nrows, ncols, title=True)
         for ax in axes.flat[len(js) :]:
             ax.set_visible(False)
-        for ax, j in zip(axes.flat, js, strict=False):
-            u = unit if data.is_revolute[j] else unit.replace("rad", "m").replace("N·m", "N")  # type: ignore[index]
-            ax.plot(data.t, values[:, j], color=f"C{j % 6}", label=f"q{j + 1}")
+        used = list(axes.flat[: len(js)])
+        for ax, j in zip(used, js, strict=True):
+            rev = bool(data.is_revolute[j])  # type: ignore[index]
+            u = unit if rev else unit.replace("rad", "m").replace("N·m", "N")
+            _trace(ax, data.t, values[:, j], color=f"C{j % 6}", label=quantity)
             hi = lo = None
             if field is not None and limits is not None:
                 hi = float(np.asarray(getattr(limits, field))[j])
@@ -138,11 +260,9 @@ def plot_joint_quantity(
             elif quantity == "position":
                 hi = None if q_upper is None else float(q_upper[j])
                 lo = None if q_lower is None else float(q_lower[j])
-            drew = False
             for b in (hi, lo):
                 if b is not None and math.isfinite(b):
-                    ax.axhline(b, **_LIMIT, label=None if drew else "limit")
-                    drew = True
+                    ax.axhline(b, **_LIMIT, label="limit")
             if mark_active and field is not None and hi is not None and lo is not None:
                 on = np.zeros(values.shape[0], bool)
                 if math.isfinite(hi):
@@ -150,9 +270,10 @@ def plot_joint_quantity(
                 if math.isfinite(lo):
                     on |= values[:, j] <= lo * (1 - _ACTIVE_TOL)
                 if np.any(on):
+                    k = _thin(np.flatnonzero(on), data.t)
                     ax.plot(
-                        data.t[on],
-                        values[on, j],
+                        data.t[k],
+                        values[k, j],
                         linestyle="none",
                         marker="o",
                         markersize=2.5,
@@ -161,36 +282,63 @@ def plot_joint_quantity(
                     )
             _move_boundaries(ax, data)
             ax.set_title(f"joint {j + 1} ({data.joint_names[j]})")
-            ax.set_ylabel(f"{label} [{u}]")
-            ax.set_xlabel("time [s]")
-            ax.legend(loc="best")
-        if title:
-            fig.suptitle(title)
+            ax.set_ylabel(f"[{u}]")
+        for k, ax in enumerate(used):
+            if k + ncols >= len(used):  # the lowest panel of its column
+                ax.set_xlabel("time [s]")
+                ax.tick_params(labelbottom=True)
+        _figure_legend(fig, used)
+        fig.suptitle(title or label + " against time")
     return fig
 
 
-def plot_tool_speed(data: MotionData, *, limits: Limits | None = None, title: str = "") -> Figure:
-    """Tool speed and acceleration (linear and angular) against time, limits dashed."""
-    rows = (
-        ("tool_speed", data.tool_speed, "tool speed [m/s]"),
-        ("tool_acceleration", data.tool_acceleration, "tool acceleration [m/s$^2$]"),
-        ("tool_angular_speed", data.tool_angular_speed, "angular speed [rad/s]"),
-        ("tool_angular_acceleration", data.tool_angular_acceleration, "angular accel. [rad/s$^2$]"),
-    )
+#: The tool rates of :func:`plot_tool_speed`: (name, MotionData property, y label).
+TOOL_RATES: tuple[tuple[str, str, str], ...] = (
+    ("tool_speed", "tool_speed", "tool speed [m/s]"),
+    ("tool_acceleration", "tool_acceleration", "tool acceleration [m/s$^2$]"),
+    ("tool_angular_speed", "tool_angular_speed", "angular speed [rad/s]"),
+    ("tool_angular_acceleration", "tool_angular_acceleration", "angular accel. [rad/s$^2$]"),
+)
+
+
+def plot_tool_speed(
+    data: MotionData,
+    *,
+    limits: Limits | None = None,
+    title: str = "",
+    quantities: Sequence[str] | None = None,
+) -> Figure:
+    """Tool speed and acceleration (linear and angular) against time, limits dashed.
+
+    Args:
+        data: The sampled motion.
+        limits: The Cartesian limits drawn in.
+        title: Figure title.
+        quantities: The names of :data:`TOOL_RATES` to draw (default all four), one panel each.
+    """
+    names = [r[0] for r in TOOL_RATES] if quantities is None else list(quantities)
+    rows = [r for r in TOOL_RATES if r[0] in names]
+    if not rows:
+        raise ArmtrajError("plot_tool_speed: no tool quantity to draw")
+    ncols = min(2, len(rows))
+    nrows = math.ceil(len(rows) / ncols)
     with style():
-        fig = _figure(7.0, 4.6)
-        axes = fig.subplots(2, 2, sharex=True)
-        for ax, (name, y, lab) in zip(axes.flat, rows, strict=True):
-            ax.plot(
-                data.t, y, color="C0", label="|" + name.replace("tool_", "").replace("_", " ") + "|"
-            )
+        fig, axes = _panels(nrows, ncols, panel=(3.4, 1.9), title=bool(title))
+        for ax in axes.flat[len(rows) :]:
+            ax.set_visible(False)
+        used = list(axes.flat[: len(rows)])
+        for ax, (name, attr, lab) in zip(used, rows, strict=True):
+            _trace(ax, data.t, getattr(data, attr), color="C0", label="norm")
             lim = math.inf if limits is None else float(getattr(limits, name))
             if math.isfinite(lim):
                 ax.axhline(lim, **_LIMIT, label="limit")
             _move_boundaries(ax, data)
             ax.set_ylabel(lab)
-            ax.set_xlabel("time [s]")
-            ax.legend(loc="best")
+        for k, ax in enumerate(used):
+            if k + ncols >= len(used):
+                ax.set_xlabel("time [s]")
+                ax.tick_params(labelbottom=True)
+        _figure_legend(fig, used)
         if title:
             fig.suptitle(title)
     return fig
@@ -201,16 +349,22 @@ def plot_tool_path_3d(
 ) -> Figure:
     """The tool point's path in 3D, coloured by speed, start and end marked.
 
+    At most ``PATH_SEGMENTS`` segments are drawn (every k-th sample of a longer motion).
+
     Args:
         data: The sampled motion.
         reference: ``(M, 3)`` geometric path to draw for comparison (e.g. the straight line), m.
         title: Axes title.
     """
-    p = data.T_base_tool[:, :3, 3]
-    v = data.tool_speed
+    step = max(1, math.ceil((data.t.size - 1) / PATH_SEGMENTS))
+    keep = np.unique(np.concatenate([np.arange(0, data.t.size, step), [data.t.size - 1]]))
+    p = data.T_base_tool[keep, :3, 3]
+    v = data.tool_speed[keep]
     with style():
-        fig = _figure(5.6, 4.6)
-        ax = fig.add_subplot(projection="3d")
+        fig = Figure(figsize=(5.6, 4.8))
+        FigureCanvasAgg(fig)
+        ax: Any = fig.add_axes((0.0, 0.1, 0.78, 0.84), projection="3d")
+        cax = fig.add_axes((0.84, 0.25, 0.025, 0.55))
         if reference is not None:
             ax.plot(
                 *reference.T, color="0.55", linestyle="--", linewidth=1.0, label="geometric path"
@@ -233,8 +387,36 @@ def plot_tool_path_3d(
         ax.set_ylabel("y [m]")
         ax.set_zlabel("z [m]")
         ax.set_title(title)
-        fig.colorbar(lc, ax=ax, shrink=0.6, label="tool speed [m/s]")
-        ax.legend(loc="upper left")
+        fig.colorbar(lc, cax=cax, label="tool speed [m/s]")
+        _figure_legend(fig, [ax])
+    return fig
+
+
+def plot_move_details(details: Sequence[MoveDetail], *, title: str = "") -> Figure:
+    """One panel per move: the quantity closest to its limit over that move, limits dashed.
+
+    The figure for long programs: the overview figures show the whole motion, this one the few
+    moves that come closest to (or over) a limit, each at full resolution.
+
+    Args:
+        details: The moves to draw, one panel each (see :class:`MoveDetail`).
+        title: Figure title.
+    """
+    if not details:
+        raise ArmtrajError("plot_move_details: no move to draw")
+    with style():
+        fig, axes = _panels(len(details), 1, panel=(6.6, 1.7), title=True, sharex=False)
+        used = list(axes[:, 0])
+        for ax, d in zip(used, details, strict=True):
+            _trace(ax, d.t, d.y, color="C0", label="value")
+            for b in (d.limit, d.limit_min):
+                if math.isfinite(b):
+                    ax.axhline(b, **_LIMIT, label="limit")
+            ax.set_title(d.label, loc="left")
+            ax.set_ylabel(f"[{d.unit}]")
+            ax.set_xlabel("time [s]")
+        _figure_legend(fig, used)
+        fig.suptitle(title or "the moves closest to a limit")
     return fig
 
 
@@ -302,7 +484,7 @@ def plot_compare_speed(
         ax.set_xlabel("time [s]")
         ax.set_ylabel("tool speed [m/s]")
         ax.set_title(title or "tool speed")
-        ax.legend(loc="best")
+        fig.legend(loc="outside lower center", ncol=3, frameon=False)
     return fig
 
 
@@ -369,7 +551,7 @@ def plot_tracking(series: TrackingSeries, *, title: str = "") -> Figure:
                     rotation=90,
                     color="0.3",
                 )
-            ax.legend(loc="upper right", ncol=3)
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
         axes[-1].set_xlabel("time [s]")
         if title:
             fig.suptitle(title)

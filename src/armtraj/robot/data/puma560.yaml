@@ -6,6 +6,7 @@ sources:
   kinematics: "P. Corke, Robotics Toolbox, mdl_puma560 / models.DH.Puma560: standard DH table, d1 = 0 (base frame at the shoulder)"
   joint_range: "P. Corke, Robotics, Vision and Control (RVC) toolbox mdl_puma560 qlim: [-160 160; -45 225; -225 45; -110 170; -100 100; -266 266] deg"
   dynamics: "P. Corke and B. Armstrong-Helouvry, 'A search for consensus among model parameters reported for the PUMA 560 robot', ICRA 1994; values as in Corke's mdl_puma560 (link masses, centres of mass, inertias, motor inertia Jm, gear ratio G, motor viscous B and Coulomb Tc)"
+  joint_names: "j1 .. j6, the joint numbers of the DH table (Corke's mdl_puma560); the PUMA 560 has no ROS driver whose names would apply. A ROS-Industrial controller expects joint_1 .. joint_6 by default (wiki.ros.org/industrial_robot_client/joint_naming): rename the joints in a copy of this file for one"
   velocity: "not given in the sources above: left unset; give limits in the motion program"
   acceleration: "not given in the sources above: left unset"
   torque: "not given in the sources above: left unset"

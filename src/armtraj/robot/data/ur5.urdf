@@ -8,84 +8,84 @@
     <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0" />
   </joint>
   <link name="base_link" />
-  <joint name="shoulder_pan" type="revolute">
+  <joint name="shoulder_pan_joint" type="revolute">
     <parent link="base_link" />
-    <child link="shoulder_pan_link" />
+    <child link="shoulder_pan_joint_link" />
     <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0" />
     <axis xyz="0.0 0.0 1.0" />
     <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="150.0" />
   </joint>
-  <link name="shoulder_pan_link">
+  <link name="shoulder_pan_joint_link">
     <inertial>
       <origin xyz="0.0 -0.0019300000000000016 0.063549" rpy="1.5707963267948966 0.0 0.0" />
       <mass value="3.7" />
       <inertia ixx="0.0102675" ixy="0.0" ixz="0.0" iyy="0.00666" iyz="0.0" izz="0.0102675" />
     </inertial>
   </link>
-  <joint name="shoulder_lift" type="revolute">
-    <parent link="shoulder_pan_link" />
-    <child link="shoulder_lift_link" />
+  <joint name="shoulder_lift_joint" type="revolute">
+    <parent link="shoulder_pan_joint_link" />
+    <child link="shoulder_lift_joint_link" />
     <origin xyz="0.0 0.0 0.089159" rpy="1.5707963267948966 0.0 0.0" />
     <axis xyz="0.0 0.0 1.0" />
     <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="150.0" />
   </joint>
-  <link name="shoulder_lift_link">
+  <link name="shoulder_lift_joint_link">
     <inertial>
       <origin xyz="-0.2125 0.0 0.11336" rpy="0.0 0.0 0.0" />
       <mass value="8.393" />
       <inertia ixx="0.0151074" ixy="0.0" ixz="0.0" iyy="0.133886" iyz="0.0" izz="0.133886" />
     </inertial>
   </link>
-  <joint name="elbow" type="revolute">
-    <parent link="shoulder_lift_link" />
-    <child link="elbow_link" />
+  <joint name="elbow_joint" type="revolute">
+    <parent link="shoulder_lift_joint_link" />
+    <child link="elbow_joint_link" />
     <origin xyz="-0.425 0.0 0.0" rpy="0.0 0.0 0.0" />
     <axis xyz="0.0 0.0 1.0" />
     <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="150.0" />
   </joint>
-  <link name="elbow_link">
+  <link name="elbow_joint_link">
     <inertial>
       <origin xyz="-0.24225 0.0 0.0265" rpy="0.0 0.0 0.0" />
       <mass value="2.275" />
       <inertia ixx="0.004095" ixy="0.0" ixz="0.0" iyy="0.0312168" iyz="0.0" izz="0.0312168" />
     </inertial>
   </link>
-  <joint name="wrist_1" type="revolute">
-    <parent link="elbow_link" />
-    <child link="wrist_1_link" />
+  <joint name="wrist_1_joint" type="revolute">
+    <parent link="elbow_joint_link" />
+    <child link="wrist_1_joint_link" />
     <origin xyz="-0.39225 0.0 0.0" rpy="0.0 0.0 0.0" />
     <axis xyz="0.0 0.0 1.0" />
     <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="28.0" />
   </joint>
-  <link name="wrist_1_link">
+  <link name="wrist_1_joint_link">
     <inertial>
       <origin xyz="0.0 -0.01634 0.10735" rpy="1.5707963267948966 0.0 0.0" />
       <mass value="1.219" />
       <inertia ixx="0.00207992" ixy="0.0" ixz="0.0" iyy="0.00123424" iyz="0.0" izz="0.00207992" />
     </inertial>
   </link>
-  <joint name="wrist_2" type="revolute">
-    <parent link="wrist_1_link" />
-    <child link="wrist_2_link" />
+  <joint name="wrist_2_joint" type="revolute">
+    <parent link="wrist_1_joint_link" />
+    <child link="wrist_2_joint_link" />
     <origin xyz="0.0 0.0 0.10915" rpy="1.5707963267948966 0.0 0.0" />
     <axis xyz="0.0 0.0 1.0" />
     <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="28.0" />
   </joint>
-  <link name="wrist_2_link">
+  <link name="wrist_2_joint_link">
     <inertial>
       <origin xyz="0.0 0.01634 0.09285" rpy="-1.5707963267948966 0.0 0.0" />
       <mass value="1.219" />
       <inertia ixx="0.00207992" ixy="0.0" ixz="0.0" iyy="0.00123424" iyz="0.0" izz="0.00207992" />
     </inertial>
   </link>
-  <joint name="wrist_3" type="revolute">
-    <parent link="wrist_2_link" />
-    <child link="wrist_3_link" />
+  <joint name="wrist_3_joint" type="revolute">
+    <parent link="wrist_2_joint_link" />
+    <child link="wrist_3_joint_link" />
     <origin xyz="0.0 0.0 0.09465" rpy="-1.5707963267948966 0.0 0.0" />
     <axis xyz="0.0 0.0 1.0" />
     <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="28.0" />
   </joint>
-  <link name="wrist_3_link">
+  <link name="wrist_3_joint_link">
     <inertial>
       <origin xyz="0.0 0.0 0.081141" rpy="0.0 0.0 0.0" />
       <mass value="0.1879" />
@@ -93,7 +93,7 @@
     </inertial>
   </link>
   <joint name="flange_mount" type="fixed">
-    <parent link="wrist_3_link" />
+    <parent link="wrist_3_joint_link" />
     <child link="flange" />
     <origin xyz="0.0 0.0 0.0823" rpy="0.0 0.0 0.0" />
   </joint>
@@ -114,14 +114,15 @@
     <source key="velocity">UR5 technical specifications: 180 deg/s on every joint</source>
     <source key="acceleration">no datasheet figure: left unset</source>
     <source key="torque">Universal Robots support, 'Max. joint torques': 150 N*m (size 3 joints: base, shoulder, elbow) and 28 N*m (size 1 joints: wrists)</source>
+    <source key="joint_names">Universal Robots' ROS 2 description and driver (Universal_Robots_ROS2_Description urdf/ur_macro.xacro, Universal_Robots_ROS2_Driver config/ur_controllers.yaml): shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint, the names its joint trajectory controller expects</source>
     <source key="drives">rotor inertia, gear ratio and friction are not published: left ideal (0, 1, 0)</source>
     <gravity xyz="0.0 0.0 -9.81" />
-    <drive joint="shoulder_pan" rotor_inertia="0.0" gear_ratio="1.0" viscous="0.0" coulomb_pos="0.0" coulomb_neg="0.0" />
-    <drive joint="shoulder_lift" rotor_inertia="0.0" gear_ratio="1.0" viscous="0.0" coulomb_pos="0.0" coulomb_neg="0.0" />
-    <drive joint="elbow" rotor_inertia="0.0" gear_ratio="1.0" viscous="0.0" coulomb_pos="0.0" coulomb_neg="0.0" />
-    <drive joint="wrist_1" rotor_inertia="0.0" gear_ratio="1.0" viscous="0.0" coulomb_pos="0.0" coulomb_neg="0.0" />
-    <drive joint="wrist_2" rotor_inertia="0.0" gear_ratio="1.0" viscous="0.0" coulomb_pos="0.0" coulomb_neg="0.0" />
-    <drive joint="wrist_3" rotor_inertia="0.0" gear_ratio="1.0" viscous="0.0" coulomb_pos="0.0" coulomb_neg="0.0" />
+    <drive joint="shoulder_pan_joint" rotor_inertia="0.0" gear_ratio="1.0" viscous="0.0" coulomb_pos="0.0" coulomb_neg="0.0" />
+    <drive joint="shoulder_lift_joint" rotor_inertia="0.0" gear_ratio="1.0" viscous="0.0" coulomb_pos="0.0" coulomb_neg="0.0" />
+    <drive joint="elbow_joint" rotor_inertia="0.0" gear_ratio="1.0" viscous="0.0" coulomb_pos="0.0" coulomb_neg="0.0" />
+    <drive joint="wrist_1_joint" rotor_inertia="0.0" gear_ratio="1.0" viscous="0.0" coulomb_pos="0.0" coulomb_neg="0.0" />
+    <drive joint="wrist_2_joint" rotor_inertia="0.0" gear_ratio="1.0" viscous="0.0" coulomb_pos="0.0" coulomb_neg="0.0" />
+    <drive joint="wrist_3_joint" rotor_inertia="0.0" gear_ratio="1.0" viscous="0.0" coulomb_pos="0.0" coulomb_neg="0.0" />
     <dh convention="standard_dh">
       <row a_alpha_d_theta="0.0 1.5707963267948966 0.089159 0.0" />
       <row a_alpha_d_theta="-0.425 0.0 0.0 0.0" />
