@@ -664,7 +664,7 @@ class _Stages:
         if self._progress is None:
             return
         f = self._start[stage] + self._share[stage] * min(max(fraction, 0.0), 1.0)
-        self._last = max(self._last, f)
+        self._last = max(self._last, 1.0 if f > 1.0 - 1e-9 else f)
         self._progress(self._last, label)
 
 
