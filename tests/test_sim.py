@@ -339,14 +339,18 @@ def test_unknown_payload_and_force_cost_accuracy(puma, move):
 def test_paper_scenario_runs_and_reports(puma, tmp_path):
     ref = JointReference(Q_PAPER, Q_PAPER + np.array([0.3, 0.05, -0.1, 0.3, 0.1, -0.2]), 1.0)
     res = paper_tracking_scenario(ref, settle_time=0.2, hold_time=0.2, bandwidth_hz=20.0)
-    assert list(res) == ["pid", "computed_torque", "adaptive"]
+    assert list(res) == ["pid", "pd_gravity", "computed_torque", "adaptive", "sliding_mode"]
+    from armtraj.control.tuning import equivalent_pid_bandwidth, tune_pid
+
+    expected_kp = tune_pid(puma, equivalent_pid_bandwidth(20.0), q=Q_PAPER).kp  # equal crossover
+    np.testing.assert_allclose(res["pid"].controller["kp_nm_per_rad"], expected_kp, rtol=1e-12)
     doc = write_tracking_json(res, tmp_path / "tracking.json")
     types = [d["type"] for d in doc["controllers"]["adaptive"]["disturbances"]]
     assert types == ["payload_change", "unmodelled_friction", "tool_wrench"]
     pc = doc["controllers"]["adaptive"]["disturbances"][0]
     assert pc["time_s"] == pytest.approx(0.5) and pc["mass_kg"] == 2.5
     table = tracking_table(res).splitlines()
-    assert len(table) == 2 + 3 and table[2].startswith("| pid | ")
+    assert len(table) == 2 + 5 and table[2].startswith("| pid | ")
     # the adaptive estimate picked up load (payload plus the downward force's equivalent)
     assert res["adaptive"].final_state["payload_mass_kg"] > 1.0
     for r in res.values():
