@@ -186,9 +186,9 @@ LIN = "moves:\n  - lin: {xyz: [0.4, 0, 0]"
 CASES = [
     (
         "moves:\n  - lin: {xyz: [0.4, 0.1]}\n",
-        ["p.yaml line 4", "moves[0].lin.xyz", "3 finite", "[0.4, 0.1]"],
+        ["p.yaml line 4", "move 1: lin.xyz", "3 finite", "[0.4, 0.1]"],
     ),
-    ("moves:\n  - lni: {xyz: [0.4, 0.1, 0]}\n", ["line 4", "moves[0].lni", "did you mean 'lin'"]),
+    ("moves:\n  - lni: {xyz: [0.4, 0.1, 0]}\n", ["line 4", "move 1: lni", "did you mean 'lin'"]),
     (LIN + ", rpy_dge: [0, 0, 0]}\n", ["did you mean 'rpy_deg'"]),
     ("moves: []\n", ["line 3", "moves", "non-empty list"]),
     (
@@ -197,16 +197,19 @@ CASES = [
     ),
     ("profile: fastest\n" + PTP, ["line 3", "profile", "optimal, trapezoid, cubic, quintic"]),
     ("limits: {tool_speed: -1}\n" + PTP, ["limits.tool_speed", "> 0", "-1"]),
-    ("limits: {joint_velocity: [1, 1, .nan, 1, 1, 1]}\n" + PTP, ["joint_velocity[2]", "nan"]),
+    (
+        "limits: {joint_velocity: [1, 1, .nan, 1, 1, 1]}\n" + PTP,
+        ["limits.joint_velocity (joint 3)", "nan"],
+    ),
     ("period: 1e300\n" + PTP, ["period", "[1e-05, 10]"]),
-    (LIN + "}\n    speed: fast\n", ["line 5", "moves[0].speed", "'fast' (a string)"]),
+    (LIN + "}\n    speed: fast\n", ["line 5", "move 1: speed", "'fast' (a string)"]),
     (
         "moves:\n  - {lin: {xyz: [0.4, 0, 0]}, ptp: {joints: [0, 0, 0, 0, 0, 0]}}\n",
         ["exactly one of ptp, lin, circ, spline"],
     ),
-    ("moves:\n  - circ: {via: {xyz: [0.4, 0, 0]}}\n", ["moves[0].circ.to", "missing"]),
+    ("moves:\n  - circ: {via: {xyz: [0.4, 0, 0]}}\n", ["move 1: circ.to", "missing"]),
     (LIN + ", quaternion: [1, 1, 0, 0]}\n", ["unit quaternion", "norm 1.41421"]),
-    (LIN + "}\n" + LIN[7:] + "}\n    xyz: 1\n", ["line 6", "moves[1].xyz"]),
+    (LIN + "}\n" + LIN[7:] + "}\n    xyz: 1\n", ["line 6", "move 2: xyz"]),
     (LIN + "}\nmoves: []\n", ["duplicate key 'moves'", "line 5"]),
     (LIN + ", rpy: [0, 0, 0], rpy_deg: [0, 0, 0]}\n", ["one orientation"]),
 ]
@@ -222,7 +225,9 @@ def test_error_messages_name_line_field_value_and_expectation(body, parts):
 
 def test_error_details_are_attributes():
     e = err("moves:\n  - ptp: {joints_deg: [1, 45, -180, 0, 45, 0]}\n  - lin: {xyz: [1, 2]}\n")
-    assert e.move == 1 and e.field == "moves[1].lin.xyz" and e.line == 5 and e.value == [1, 2]
+    assert e.move == 1 and e.move_number == 2  # 0-based index, 1-based number
+    assert e.field == "move 2: lin.xyz" and e.line == 5 and e.value == [1, 2]
+    assert str(e).startswith("p.yaml line 5: move 2: lin.xyz: ")
 
 
 def test_missing_required_keys_and_unknown_top_level_key():
@@ -302,3 +307,29 @@ def test_classic_profiles_on_curved_paths_pass_the_dense_check():
         law = (TimeLaw.TRAPEZOID, TimeLaw.CUBIC, TimeLaw.QUINTIC)[k % 3]
         rep = Trajectory(robot, path, fastest_scaling(law, path.s_end, V, A)).check(lim)
         assert rep.ok, rep.summary()
+
+
+@pytest.mark.parametrize(
+    ("key", "hint"),
+    [("sped", "did you mean 'speed'"), ("profil", "did you mean 'profile'"),
+     ("nmae", "did you mean 'name'")],
+)
+def test_a_close_typo_gets_a_suggestion(key, hint):
+    e = err(f"moves:\n  - lin: {{xyz: [0.4, 0, 0]}}\n    {key}: 1\n")
+    assert hint in str(e), str(e)
+
+
+@pytest.mark.parametrize("key", ["zone", "base", "frame", "velocity", "tool"])
+def test_a_far_word_gets_no_suggestion(key):
+    e = err(f"moves:\n  - lin: {{xyz: [0.4, 0, 0]}}\n    {key}: 1\n")
+    assert "did you mean" not in str(e), str(e)
+    assert f"unknown key '{key}'; expected one of ptp, lin" in str(e)
+
+
+def test_joints_and_via_points_are_counted_from_1():
+    e = err("moves:\n  - ptp: {joints: [0, 0, .inf, 0, 0, 0]}\n")
+    assert "move 1: ptp.joints (joint 3): expected a finite number" in str(e), str(e)
+    e = err("moves:\n  - spline: {joints: [[0, 0.7, -3, 0, 0.7, 0], [0, 0, 0]]}\n")
+    assert "move 1: spline.joints (via point 2): expected a list of 6" in str(e), str(e)
+    e = err("limits: {joint_acceleration: [1, 1, 1, 1, -2, 1]}\n" + PTP)
+    assert "limits.joint_acceleration (joint 5): expected a positive finite number" in str(e)

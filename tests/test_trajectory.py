@@ -167,7 +167,7 @@ def test_sequence_gap_raises(puma) -> None:
     a = SynchronizedPTP(QN, QN + 0.1, 1.0, 1.0)
     b = SynchronizedPTP(QN + 0.2, QN, 1.0, 1.0)
     with pytest.raises(
-        ArmtrajError, match=r"move 1 does not start where move 0 ends: joint \d position"
+        ArmtrajError, match=r"move 2 does not start where move 1 ends: joint \d position"
     ):
         TrajectorySequence(
             [Trajectory(puma, a.path, a.scaling), Trajectory(puma, b.path, b.scaling)]
@@ -233,7 +233,7 @@ def test_check_joint_range_and_payload_robot(puma) -> None:
     assert abs(loaded.value) > abs(light.value)
     with pytest.raises(ArmtrajError, match="dt must be"):
         tr.check(lim, dt=-1.0)
-    with pytest.raises(ArmtrajError, match="limits of move 0 are for 3 joints"):
+    with pytest.raises(ArmtrajError, match="limits of move 1 are for 3 joints"):
         tr.check(Limits(dof=3))
 
 

@@ -111,7 +111,7 @@ class Limits:
             if np.any(hi <= 0):
                 j = int(np.argmax(hi <= 0))
                 raise ArmtrajError(
-                    f"limits.{name}[joint {j + 1}] must be > 0 {_UNITS[name]} (or unset), "
+                    f"limits.{name} (joint {j + 1}) must be > 0 {_UNITS[name]} (or unset), "
                     f"got {hi[j]}",
                     field=name,
                     joint=j + 1,
@@ -122,7 +122,7 @@ class Limits:
             if np.any(lo >= 0):
                 j = int(np.argmax(lo >= 0))
                 raise ArmtrajError(
-                    f"limits.{name}_min[joint {j + 1}] must be < 0 {_UNITS[name]} (or unset), "
+                    f"limits.{name}_min (joint {j + 1}) must be < 0 {_UNITS[name]} (or unset), "
                     f"got {lo[j]}",
                     field=name + "_min",
                     joint=j + 1,

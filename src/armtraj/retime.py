@@ -90,7 +90,7 @@ def retime(
     if not np.all(np.isfinite(q)):
         bad = np.argwhere(~np.isfinite(q))[0]
         raise ArmtrajError(
-            f"retime: waypoint {int(bad[0])} joint {int(bad[1]) + 1} is not finite",
+            f"retime: waypoint {int(bad[0]) + 1} joint {int(bad[1]) + 1} is not finite",
             field="waypoints", value=float(q[tuple(bad)]),
         )
     dof = q.shape[1]

@@ -135,7 +135,7 @@ class CartesianJointPath(JointPath):
         g_r: Orientation tolerance met at the check points, rad.
         position_error: Largest position deviation found at the check points, m.
         orientation_error: Largest orientation deviation found at the check points, rad.
-        move: Move index used in messages (or ``None``).
+        move: Move number (counted from 1) used in messages (or ``None``).
     """
 
     def __init__(
@@ -359,7 +359,7 @@ def joint_path_from_cartesian(
             start continued from it.
         g_p: Position tolerance between the interpolated joints' tool pose and the path, m.
         g_r: Orientation tolerance, rad.
-        move: Move index for messages and error attributes.
+        move: Move number (counted from 1) for messages and error attributes.
 
     Returns:
         The :class:`CartesianJointPath`.

@@ -224,12 +224,13 @@ def _chord_knots(q: FloatArray) -> FloatArray:
     """Knots in [0, 1] by cumulative chord length of ``(n, dof)`` points."""
     d = np.linalg.norm(np.diff(q, axis=0), axis=1)
     if np.any(d <= 0):
-        k = int(np.argmax(d <= 0))  # knot 0 is the start, knot k + 1 is via point k
-        first = "the start" if k == 0 else f"via point {k - 1}"
+        k = int(np.argmax(d <= 0))  # knot 0 is the start, knot k is via point k (from 1)
+        first = "the start" if k == 0 else f"via point {k}"
         raise ArmtrajError(
-            f"spline: {first} and via point {k} are the same configuration; remove one",
+            f"spline: {first} and via point {k + 1} are the same configuration; remove one"
+            + ("; nothing to move" if np.all(d <= 0) else ""),
             field="via",
-            value=k,
+            value=k + 1,
         )
     s = np.concatenate([[0.0], np.cumsum(d)])
     return s / s[-1]
@@ -350,7 +351,7 @@ def _joint_path(robot: Robot, move: Move, q0: FloatArray, T0: FloatArray, g_p: f
                 try:
                     rows.append(np.asarray(ik(robot, T, rows[-1]), dtype=float))
                 except ArmtrajError as exc:
-                    raise type(exc)(f"via pose {k}: {exc.message}", **exc.details) from None
+                    raise type(exc)(f"via pose {k + 1}: {exc.message}", **exc.details) from None
                 T_prev = T
             knots = np.vstack(rows)
         return JointSpline(_chord_knots(knots), knots, end=SplineEnd.CLAMPED)

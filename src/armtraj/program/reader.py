@@ -4,9 +4,13 @@ Every problem is a :class:`~armtraj.errors.ProgramError` whose message starts wi
 YAML line, names the move by its index and the field by its dotted path, and gives the value and
 what was expected::
 
-    prog.yaml line 14: moves[2].lin.xyz: expected a list of 3 finite numbers (m), got [0.4, 0.1]
+    prog.yaml line 14: move 3: lin.xyz: expected a list of 3 finite numbers (m), got [0.4, 0.1]
 
-Unknown keys are rejected with the nearest valid name suggested. The reader checks everything
+Moves, joints and via points are counted from 1 in every message (``move 3`` is the third
+item of ``moves:``, ``limits.joint_velocity (joint 2)`` the second joint's value); the
+error's ``move`` detail is the 0-based index into ``Program.moves`` and ``move_number`` the
+1-based number the message shows. Unknown keys are rejected, with the nearest valid name
+suggested only when it is close (:func:`_suggest`). The reader checks everything
 that does not need geometry; reachability and feasibility are checked when the program is planned
 (:func:`armtraj.program.plan_program`).
 """
@@ -109,13 +113,19 @@ class _Reader:
     ) -> ProgramError:
         line = line_of(container, key)
         where = f" line {line}" if line else ""
+        shown = path
+        prefix = f"moves[{move}]"
+        if move is not None and path.startswith(prefix):
+            rel = path[len(prefix):].lstrip(".")
+            shown = f"move {move + 1}" + (f": {rel}" if rel else "")
         return ProgramError(
-            f"{self.source}{where}: {path}: {message}",
-            field=path,
+            f"{self.source}{where}: {shown}: {message}",
+            field=shown,
             value=value,
             expected=expected,
             line=line,
             move=move,
+            move_number=None if move is None else move + 1,
         )
 
     def wrong(
@@ -151,9 +161,9 @@ class _Reader:
         for key in d:
             if key in allowed:
                 continue
-            near = difflib.get_close_matches(str(key), allowed, n=1, cutoff=0.5)
+            near = _suggest(str(key), allowed)
             hint = (
-                f"; did you mean '{near[0]}'?"
+                f"; did you mean '{near}'?"
                 if near
                 else f"; expected one of {', '.join(allowed)}"
             )
@@ -206,6 +216,7 @@ class _Reader:
         move: int | None = None,
         allow_null: bool = False,
         positive: bool = False,
+        label: str = "value",
     ) -> FloatArray:
         value = parent[key]
         what = "positive finite numbers" if positive else "finite numbers"
@@ -221,7 +232,7 @@ class _Reader:
             ok = not isinstance(item, bool) and isinstance(item, int | float)
             x = float(item) if ok and abs(item) < 1e308 else math.inf
             if not ok or not math.isfinite(x) or (positive and x <= 0):
-                sub = f"{path}[{i}]"
+                sub = f"{path} ({label} {i + 1})"
                 raise self.fail(
                     value,
                     i,
@@ -246,8 +257,8 @@ class _Reader:
         names = [p.value for p in Profile]
         if isinstance(value, str) and value.lower() in names:
             return Profile(value.lower())
-        near = difflib.get_close_matches(str(value), names, n=1, cutoff=0.5)
-        hint = f" (did you mean '{near[0]}'?)" if near else ""
+        near = _suggest(str(value), names)
+        hint = f" (did you mean '{near}'?)" if near else ""
         raise self.fail(
             parent,
             key,
@@ -339,7 +350,8 @@ class _Reader:
             )
         key = given[0]
         deg = key == "joints_deg"
-        q = self.vector(d, key, f"{path}.{key}", robot.dof, "deg" if deg else "rad", move=move)
+        q = self.vector(d, key, f"{path}.{key}", robot.dof, "deg" if deg else "rad", move=move,
+                        label="joint")
         q = np.where(robot.is_revolute, np.radians(q), q) if deg else q
         if check_range:
             self.joint_range(d, key, f"{path}.{key}", q, deg, move)
@@ -395,7 +407,8 @@ class _Reader:
                 u = deg_unit if key == deg_key else unit
                 if isinstance(d[key], list):
                     v = self.vector(
-                        d, key, f"limits.{key}", n, u or "", allow_null=True, positive=True
+                        d, key, f"limits.{key}", n, u or "", allow_null=True, positive=True,
+                        label="joint",
                     )
                 else:
                     v = np.full(n, self.number(d, key, f"limits.{key}", u or "", positive=True))
@@ -561,19 +574,19 @@ class _Reader:
         if key == "poses":
             poses = []
             for j in range(len(items)):
-                sub = self.mapping(items, j, f"{path}.poses[{j}]", i)
-                self.keys(sub, _POSE_KEYS, f"{path}.poses[{j}]", i)
-                poses.append(self.pose(sub, f"{path}.poses[{j}]", move=i))
+                sub = self.mapping(items, j, f"{path}.poses (via point {j + 1})", i)
+                self.keys(sub, _POSE_KEYS, f"{path}.poses (via point {j + 1})", i)
+                poses.append(self.pose(sub, f"{path}.poses (via point {j + 1})", move=i))
             return SplineMove(poses=tuple(poses), **common)
         robot = self._robot()
         deg = key == "joints_deg"
         rows = []
         for j in range(len(items)):
-            q = self.vector(
-                items, j, f"{path}.{key}[{j}]", robot.dof, "deg" if deg else "rad", move=i
-            )
+            via = f"{path}.{key} (via point {j + 1})"
+            q = self.vector(items, j, via, robot.dof, "deg" if deg else "rad", move=i,
+                            label="joint")
             q = np.where(robot.is_revolute, np.radians(q), q) if deg else q
-            self.joint_range(items, j, f"{path}.{key}[{j}]", q, deg, i)
+            self.joint_range(items, j, via, q, deg, i)
             rows.append(q)
         return SplineMove(joints=frozen(np.array(rows)), **common)
 
@@ -723,6 +736,28 @@ class _Reader:
             return fn(robot, T)
         except ArmtrajError as exc:  # pragma: no cover - transform() builds proper transforms
             raise self.fail(doc, key, key, exc.message) from None
+
+
+#: Similarity (difflib ratio) a suggested name needs, and the largest difference in length:
+#: ``'sped'`` gets ``'speed'``, ``'zone'`` gets no ``'name'``.
+SUGGEST_CUTOFF = 0.8
+SUGGEST_MAX_LENGTH_DIFF = 2
+
+
+def _suggest(word: str, names: Iterable[str]) -> str | None:
+    """The valid name a mistyped ``word`` most likely meant, or ``None`` when none is close.
+
+    Close means: the same letters in another order (``'lni'`` for ``'lin'``), or a difflib
+    similarity of at least :data:`SUGGEST_CUTOFF` with a length within
+    :data:`SUGGEST_MAX_LENGTH_DIFF`.
+    """
+    w = word.lower()
+    close = [n for n in names if abs(len(n) - len(w)) <= SUGGEST_MAX_LENGTH_DIFF]
+    for n in close:
+        if len(w) >= 3 and sorted(n) == sorted(w):
+            return n
+    near = difflib.get_close_matches(w, close, n=1, cutoff=SUGGEST_CUTOFF)
+    return near[0] if near else None
 
 
 def _range(positive: bool, low: float | None, high: float | None) -> str:

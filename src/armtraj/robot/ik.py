@@ -566,12 +566,17 @@ def _r03(
     return A @ B
 
 
+def _metres(x: float) -> str:
+    """A distance with the digits it needs: ``0.1235 m`` but ``1.2e-05 m`` (never ``0.0000``)."""
+    return f"{x:.4f} m" if abs(x) >= 1e-3 else f"{x:.2g} m"
+
+
 def _unreachable(robot: Robot, T: FloatArray, miss: float, index: int | None) -> UnreachableError:
     pos = T[:3, 3]
     where = "" if index is None else f" (pose {index})"
     return UnreachableError(
         f"ik: pose{where} is out of reach of {robot.name}: tool position "
-        f"({pos[0]:.4f}, {pos[1]:.4f}, {pos[2]:.4f}) m misses the workspace by {miss:.4f} m "
+        f"({pos[0]:.4f}, {pos[1]:.4f}, {pos[2]:.4f}) m misses the workspace by {_metres(miss)} "
         f"(allowed miss {IK_POS_TOL:g} m)",
         distance=float(miss),
         position=pos.copy(),

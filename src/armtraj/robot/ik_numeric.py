@@ -401,10 +401,15 @@ def _not_converged(
 ) -> UnreachableError:
     pos = T[:3, 3]
     where = "" if index is None else f" (pose {index})"
+    if resid[0] <= IK_POS_TOL:
+        reason = (f"the position is in reach but not with this orientation (closest "
+                  f"{resid[1]:.3g} rad off, tolerance {IK_ROT_TOL:g} rad)")
+    else:
+        reason = (f"closest approach {resid[0]:.3g} m, {resid[1]:.3g} rad (tolerance "
+                  f"{IK_POS_TOL:g} m, {IK_ROT_TOL:g} rad)")
     return UnreachableError(
         f"ik: numerical IK of {robot.name} found no solution{where} {how}: tool position "
-        f"({pos[0]:.4f}, {pos[1]:.4f}, {pos[2]:.4f}) m; closest approach {resid[0]:.4g} m, "
-        f"{resid[1]:.4g} rad (tolerance {IK_POS_TOL:g} m, {IK_ROT_TOL:g} rad)",
+        f"({pos[0]:.4f}, {pos[1]:.4f}, {pos[2]:.4f}) m; {reason}",
         distance=float(resid[0]),
         position=pos.copy(),
         index=index,

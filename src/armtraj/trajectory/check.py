@@ -312,7 +312,7 @@ def check(
     for k, lk in enumerate(per_move):
         if lk.dof != rb.dof:
             raise ArmtrajError(
-                f"check: limits of move {k} are for {lk.dof} joints but robot {rb.name} has "
+                f"check: limits of move {k + 1} are for {lk.dof} joints but robot {rb.name} has "
                 f"{rb.dof}",
                 field="limits",
                 move=k,

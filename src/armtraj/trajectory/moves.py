@@ -114,7 +114,7 @@ def lin_move(
         law: Time law.
         g_p: Path position tolerance, m.
         g_r: Path orientation tolerance, rad.
-        move: Move index for messages.
+        move: Move number (counted from 1) for messages.
 
     Raises:
         ArmtrajError: Bad input; ``UnreachableError``, ``JointLimitError``,
@@ -170,7 +170,7 @@ def circ_move(
         full_circle: Go on past the goal back to the start (a full circle).
         g_p: Path position tolerance, m.
         g_r: Path orientation tolerance, rad.
-        move: Move index for messages.
+        move: Move number (counted from 1) for messages.
 
     Raises:
         ArmtrajError: Collinear or coincident points (named), bad input; IK errors with where.

@@ -44,13 +44,13 @@ class TrajectorySequence(_TimedMotion):
         for k, m in enumerate(mv):
             if not isinstance(m, Trajectory):
                 raise ArmtrajError(
-                    f"trajectory sequence move {k} is a {type(m).__name__}, not a Trajectory",
+                    f"trajectory sequence move {k + 1} is a {type(m).__name__}, not a Trajectory",
                     field="moves",
                     move=k,
                 )
             if m.robot.dof != mv[0].robot.dof:
                 raise ArmtrajError(
-                    f"trajectory sequence move {k} has {m.robot.dof} joints, move 0 has "
+                    f"trajectory sequence move {k + 1} has {m.robot.dof} joints, move 1 has "
                     f"{mv[0].robot.dof}",
                     field="moves",
                     move=k,
@@ -66,7 +66,7 @@ class TrajectorySequence(_TimedMotion):
                 j = int(np.argmax(gap))
                 if gap[j] > JOIN_TOL:
                     raise ArmtrajError(
-                        f"trajectory sequence: move {k} does not start where move {k - 1} ends: "
+                        f"trajectory sequence: move {k + 1} does not start where move {k} ends: "
                         f"joint {j + 1} {what} {y[0, j]:.9g} vs {x[0, j]:.9g} {unit} (gap "
                         f"{gap[j]:.3g}, allowed {JOIN_TOL})",
                         field="moves",
