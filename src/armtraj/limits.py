@@ -39,7 +39,7 @@ _UNITS = {
 #: Where a user gives the limits a motion lacks, for the messages of
 #: :class:`~armtraj.errors.UnlimitedMotionError`.
 WHERE_TO_SET_LIMITS = (
-    "give them in the program's limits: (joint_velocity / joint_acceleration, or their _deg_s / "
+    "give them in the program's limits (joint_velocity / joint_acceleration, or their _deg_s / "
     "_deg_s2 forms, or tool_speed / tool_acceleration), in the robot file's per-joint velocity "
     "/ acceleration, or in Python as Limits(joint_velocity=..., joint_acceleration=...)"
 )

@@ -112,10 +112,13 @@ class TrajectorySequence(_TimedMotion):
         n, dof = ta.size, self.dof
         q, qd, qdd = np.empty((n, dof)), np.empty((n, dof)), np.empty((n, dof))
         s = np.empty(n)
-        for k, m in enumerate(self._moves):  # loop over moves, vectorised within each
-            sel = np.nonzero(idx == k)[0]
-            if sel.size == 0:
-                continue
+        # the samples of each move, found once (sorting) rather than one scan per move: the
+        # cost stays O(N log N + moves) for long programs
+        order = np.argsort(idx, kind="stable")
+        bounds = np.searchsorted(idx[order], np.arange(len(self._moves) + 1))
+        for k in np.flatnonzero(np.diff(bounds)):  # moves with samples, vectorised within each
+            m = self._moves[k]
+            sel = order[bounds[k]:bounds[k + 1]]
             sk, js = m._joint(tc[sel] - self._start[k])
             q[sel], qd[sel], qdd[sel], s[sel] = js.q, js.qd, js.qdd, sk
         return tc, s, idx, JointSample(q, qd, qdd)
