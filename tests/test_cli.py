@@ -12,6 +12,7 @@ import yaml
 from armtraj.cli import ProgressBar, main
 from armtraj.program import plan_program, read_program
 from armtraj.report.files import csv_header
+from armtraj.report.output_dir import MARKER
 
 ROOT = Path(__file__).resolve().parents[1]
 PROGRAM = """\
@@ -42,7 +43,7 @@ def test_plan_writes_every_output_and_they_agree(program, tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["plan", str(program), "-o", str(out)]) == 0
     assert "planned 2 moves" in capsys.readouterr().out
-    names = {p.name for p in out.iterdir()}
+    names = {p.name for p in out.iterdir()} - {MARKER}
     assert names == {
         "trajectory.csv",
         "trajectory_ros2.yaml",
@@ -75,7 +76,7 @@ def test_plan_writes_every_output_and_they_agree(program, tmp_path, capsys):
     peaks = {(p["quantity"], p["joint"]): p for p in s["peaks"]}
     for j in range(1, 7):
         p = peaks[("joint_velocity", j)]
-        assert p["ratio"] <= 1 + 1e-6 and 0 <= p["t"] <= s["duration_s"] and p["move"] in (0, 1)
+        assert p["ratio"] <= 1 + 1e-6 and 0 <= p["t"] <= s["duration_s"] and p["move"] in (1, 2)
     assert peaks[("tool_speed", None)]["limit"] == 0.3
     assert s["path_deviation"]["path_position_deviation"]["value"] <= 0.0025
     # ROS 2 YAML: same points as the CSV.
@@ -91,23 +92,34 @@ def test_check_writes_nothing(program, tmp_path, capsys):
     before = sorted(p.name for p in tmp_path.iterdir())
     assert main(["check", str(program)]) == 0
     text = capsys.readouterr().out
-    assert "OK, 2 moves" in text and "move 1 (ptp, line 12): quintic" in text
+    assert "OK, 2 moves" in text and "move 2 (ptp, line 12): quintic" in text
     assert sorted(p.name for p in tmp_path.iterdir()) == before
 
 
 def test_failed_plan_leaves_an_existing_output_untouched(program, tmp_path, capsys):
     out = tmp_path / "out"
-    out.mkdir()
-    (out / "keep.txt").write_text("old results")
+    assert main(["plan", str(program), "-o", str(out), "--no-plots"]) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
     bad = tmp_path / "bad.yaml"
     bad.write_text(PROGRAM.replace("xyz: [0.5, -0.05, 0.0]", "xyz: [5.0, 0.0, 0.0]"))
+    capsys.readouterr()
     assert main(["plan", str(bad), "-o", str(out)]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("error: move 0 (lin, line 11)") and "out of reach" in err
-    assert [p.name for p in out.iterdir()] == ["keep.txt"]
+    assert err.startswith("error: move 1 (lin, line 11)") and "out of reach" in err
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.yaml", "out", "prog.yaml"]
-    assert main(["plan", str(program), "-o", str(out)]) == 0  # a good run replaces it
-    assert not (out / "keep.txt").exists() and (out / "summary.json").exists()
+
+
+def test_a_folder_with_a_users_file_is_refused_and_never_emptied(program, tmp_path, capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("old results")
+    assert main(["plan", str(program), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "keep.txt" in err and "--force" in err
+    assert [p.name for p in out.iterdir()] == ["keep.txt"]
+    assert main(["plan", str(program), "-o", str(out), "--force"]) == 0
+    assert (out / "keep.txt").read_text() == "old results" and (out / "summary.json").exists()
 
 
 def test_infeasible_check_is_a_user_error(tmp_path, capsys):
@@ -121,7 +133,7 @@ def test_infeasible_check_is_a_user_error(tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["plan", str(path), "-o", str(out)]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("error: move 0") and "joint_torque" in err
+    assert err.count("\n") == 1 and err.startswith("error: move 1") and "joint_torque" in err
     assert not out.exists()
 
 
@@ -176,7 +188,7 @@ def test_progress_bar_only_on_a_terminal_and_after_a_delay():
     bar(0.5, "half")
     assert s.getvalue() == ""
     t = Tty()
-    bar = ProgressBar(t, enabled=t.isatty(), delay=0.0)
+    bar = ProgressBar(t, enabled=t.isatty(), delay=0.0, mininterval=0.0)
     bar(0.5, "half")
     assert "50.0%" in t.getvalue() and "half" in t.getvalue()
     bar.close()

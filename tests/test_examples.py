@@ -107,3 +107,20 @@ def test_reproduce_writes_the_comparison(tmp_path, capsys):
     html = (out / "report.html").read_text()
     assert "Comparison with the paper" in html and "unreachable" in html
     assert (out / "tracking.json").exists() and (out / "trajectory.csv").exists()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_example_runs_plan_check_and_simulate(path, tmp_path, capsys):
+    """Every shipped example runs each command a user tries first (examples are tests)."""
+    assert main(["plan", str(path), "-o", str(tmp_path / "plan")]) == 0, capsys.readouterr().err
+    assert (tmp_path / "plan" / "report.html").exists()
+    assert main(["check", str(path)]) == 0, capsys.readouterr().err
+    capsys.readouterr()
+    out = tmp_path / "sim"
+    argv = ["simulate", str(path), "--controller", "computed_torque", "-o", str(out)]
+    assert main([*argv, "--no-plots"]) == 0, capsys.readouterr().err
+    printed = capsys.readouterr().out
+    assert printed.startswith(("PASS", "FAIL"))
+    m = json.loads((out / "tracking.json").read_text())["controllers"]["computed_torque"]
+    assert np.isfinite(m["max_position_error_m"]) and m["passed"] == printed.startswith("PASS")

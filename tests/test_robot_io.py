@@ -594,7 +594,7 @@ def test_urdf_edited_without_dh_table_is_reported():
     ur5 = armtraj.load_robot("ur5")
     # The elbow's origin is a2 of the shoulder link (T_post of row 2 in the writer's rule).
     text = robot_to_urdf(ur5).replace('xyz="-0.425 0.0 0.0"', 'xyz="-0.43 0.0 0.0"', 1)
-    with pytest.raises(ArmtrajError, match="joint 'elbow' does not match row 3"):
+    with pytest.raises(ArmtrajError, match="joint 'elbow_joint' does not match row 3"):
         load_urdf(text)
 
 

@@ -1,15 +1,22 @@
 """The ``armtraj`` command line: a thin adapter over the library.
 
-It parses options, calls the library, writes the results through :mod:`armtraj.report` into a
-temporary folder that is renamed into place, and maps errors to exit codes:
+It parses options, checks the output folder before any work (:class:`OutputDir`), calls the
+library under a cost budget (:class:`armtraj.budget.Budget`), writes the results through
+:mod:`armtraj.report` into a temporary folder that is renamed into place, and maps errors to exit
+codes:
 
 * 0: success;
-* 2: a user error (a bad program or option, an unreachable target, an infeasible motion, a file
-  that cannot be read or written): one line ``error: ...`` on stderr, no traceback;
+* 2: a user error (a bad program or option, an unreachable target, an infeasible motion, a
+  motion no finite limit shapes, work over the budget, an output folder that holds a user's
+  files, a file that cannot be read or written): one line ``error: ...`` on stderr, no
+  traceback;
+* 3: ``simulate --fail-on-miss`` and the tracking missed g_p or g_v (the outputs are written);
 * 1: an internal fault (a bug): one line ``internal error: ...`` (``--debug`` shows the
-  traceback).
+  traceback);
+* 130, 143, 129: interrupted by SIGINT (Ctrl-C), SIGTERM or SIGHUP; nothing is left behind.
 
-Logging is configured here and nowhere else; the library only has a ``NullHandler``.
+Logging is configured here and nowhere else; the library only has a ``NullHandler``. Nothing
+heavy is imported before the arguments are parsed, so ``armtraj --help`` answers at once.
 """
 
 from __future__ import annotations
@@ -18,80 +25,180 @@ import argparse
 import logging
 import math
 import os
+import signal
 import sys
-import time
+import threading
 import traceback
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NoReturn, TextIO
+from types import FrameType
+from typing import Any, NoReturn, TextIO, cast
 
-from armtraj.errors import ArmtrajError, InfeasibleError
+from armtraj.errors import ArmtrajError, BudgetError, InfeasibleError
 
-__all__ = ["main"]
+__all__ = ["EXIT_TRACKING_MISS", "ProgressBar", "main"]
 
 log = logging.getLogger("armtraj.cli")
+
+#: Exit code of ``simulate --fail-on-miss`` when the tracking misses g_p or g_v.
+EXIT_TRACKING_MISS = 3
+#: The output kinds ``--outputs`` selects from (``summary.json`` is always written).
+OUTPUT_CHOICES = ("csv", "ros2", "plots", "report")
+#: Default frame of the ROS 2 trajectory's header.
+DEFAULT_FRAME_ID = "base_link"
 
 
 class UsageError(Exception):
     """A bad command line (exit code 2)."""
 
 
+class Terminated(BaseException):  # noqa: N818 - like KeyboardInterrupt, not an error
+    """SIGTERM or SIGHUP arrived: unwinds like Ctrl-C so every temporary folder is removed.
+
+    Args:
+        signum: The signal number.
+    """
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
 class _Parser(argparse.ArgumentParser):
-    """An ``ArgumentParser`` that raises :class:`UsageError` instead of printing usage."""
+    """An ``ArgumentParser`` that raises :class:`UsageError` instead of printing usage.
+
+    ``lazy_defaults`` (set on a command's parser) gives defaults that need a heavy import; they
+    are filled in when that command's help is shown or the command runs, so that building the
+    parser (and ``armtraj --help``) stays fast.
+    """
+
+    lazy_defaults: Callable[[], dict[str, Any]] | None = None
 
     def error(self, message: str) -> NoReturn:
         raise UsageError(f"{self.prog}: {message}")
 
+    def fill_lazy_defaults(self) -> None:
+        """Put the lazily computed defaults in place (once)."""
+        if self.lazy_defaults is not None:
+            defaults, self.lazy_defaults = self.lazy_defaults(), None
+            for action in self._actions:
+                if action.dest in defaults:
+                    action.default = defaults[action.dest]
+
+    def format_help(self) -> str:
+        self.fill_lazy_defaults()
+        return super().format_help()
+
 
 # ---------------------------------------------------------------------------- progress
 class ProgressBar:
-    """A one-line progress bar on a terminal, shown once the work has taken about a second.
+    """A progress bar on a terminal (tqdm), shown once the work has taken ``delay`` seconds.
+
+    The library reports ``(fraction, label)`` through callbacks; between two reports a
+    background thread redraws the bar twice a second, so the elapsed time never stands still
+    even while one long step runs.
 
     Args:
         stream: Where to draw (stderr).
         enabled: Draw at all (only when ``stream`` is a terminal).
         delay: Seconds of work before the bar appears.
+        mininterval: Shortest time between two redraws on a report, s.
     """
 
-    def __init__(self, stream: TextIO, *, enabled: bool, delay: float = 1.0) -> None:
-        self.stream = stream
+    _STEPS = 1000
+
+    def __init__(
+        self, stream: TextIO, *, enabled: bool, delay: float = 1.0, mininterval: float = 0.1
+    ) -> None:
         self.enabled = enabled
-        self.delay = delay
-        self.t0 = time.monotonic()
-        self.shown = False
+        self._bar: Any = None
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        if not enabled:
+            return
+        from tqdm import tqdm
+
+        self._bar = tqdm(
+            total=self._STEPS,
+            file=stream,
+            delay=delay,
+            mininterval=mininterval,
+            leave=False,
+            dynamic_ncols=True,
+            bar_format="{percentage:5.1f}% |{bar:28}| {elapsed} {desc}",
+        )
+        self._thread = threading.Thread(target=self._tick, name="armtraj-progress", daemon=True)
+        self._thread.start()
+
+    def _tick(self) -> None:
+        while not self._stop.wait(0.5):
+            bar = self._bar
+            if bar is not None:
+                bar.refresh()
 
     def __call__(self, fraction: float, label: str = "") -> None:
-        if not self.enabled or time.monotonic() - self.t0 < self.delay:
+        """Show ``fraction`` (in [0, 1]) done, with a short label of the current stage."""
+        if self._bar is None:
             return
         f = min(max(float(fraction), 0.0), 1.0) if math.isfinite(fraction) else 0.0
-        width = 28
-        filled = int(round(f * width))
-        text = f"\r[{'#' * filled}{'.' * (width - filled)}] {100 * f:5.1f}% {label[:60]:<60}"
-        self.stream.write(text)
-        self.stream.flush()
-        self.shown = True
+        n = int(round(f * self._STEPS))
+        self._bar.set_description_str(label[:60], refresh=False)
+        self._bar.update(max(n - self._bar.n, 0))
 
     def close(self) -> None:
-        """Erase the bar."""
-        if self.shown:
-            self.stream.write("\r" + " " * 100 + "\r")
-            self.stream.flush()
-            self.shown = False
+        """Stop the redraws and erase the bar."""
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=2.0)
+            self._thread = None
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
+
+    def __enter__(self) -> ProgressBar:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
 
 def _bar() -> ProgressBar:
     return ProgressBar(sys.stderr, enabled=sys.stderr.isatty())
 
 
-# ---------------------------------------------------------------------------- commands
-def _plan(program_path: str, bar: ProgressBar) -> tuple[Any, list[Any]]:
+# ---------------------------------------------------------------------------- helpers
+def _budget(args: argparse.Namespace) -> Any:
+    from armtraj.budget import Budget
+
+    return Budget(memory_bytes=args.memory_budget * 1024**2, seconds=args.time_budget)
+
+
+def _outputs(args: argparse.Namespace) -> frozenset[str]:
+    """The output kinds of ``--outputs``, ``--no-plots`` and ``--no-report``."""
+    chosen = set(OUTPUT_CHOICES if args.outputs is None else args.outputs)
+    if args.no_plots:
+        chosen.discard("plots")
+    if args.no_report:
+        chosen.discard("report")
+    return frozenset(chosen | {"summary"})
+
+
+def _output_dir(args: argparse.Namespace, command: str, protect: Sequence[str] = ()) -> Any:
+    """The checked output folder (refused before any planning)."""
+    from armtraj.report.output_dir import OutputDir
+
+    return OutputDir.prepare(args.output, protect=protect, force=args.force, command=command)
+
+
+def _plan(program_path: str, bar: ProgressBar, budget: Any) -> tuple[Any, list[Any]]:
     """Read, plan and densely check a program; raise InfeasibleError on a violated limit."""
     from armtraj.program import plan_program, read_program
 
+    bar(0.0, "reading the program")
     program = read_program(program_path)
-    plan = plan_program(program, progress=lambda f, m: bar(0.8 * f, m))
-    bar(0.85, "dense check")
-    checks = plan.check()
+    plan = plan_program(program, progress=lambda f, m: bar(0.6 * f, m), budget=budget)
+    bar(0.6, "dense check")
+    checks = plan.check(budget=budget)
     for pm, rep in zip(plan.moves, checks, strict=True):
         if not rep.ok:
             worst = max(rep.violations, key=lambda e: e.ratio)
@@ -107,19 +214,49 @@ def _plan(program_path: str, bar: ProgressBar) -> tuple[Any, list[Any]]:
     return plan, checks
 
 
+def _check_output_budget(plan: Any, budget: Any, outputs: frozenset[str]) -> None:
+    """Refuse setpoint files that would exceed the budget, before sampling them."""
+    n = plan.setpoint_count()
+    per_row = 0
+    dof = plan.robot.dof
+    if "csv" in outputs:
+        per_row += (3 * dof + 8) * 17  # text columns of trajectory.csv
+    if "ros2" in outputs:
+        per_row += (4 * dof) * 22 + 120  # ROS 2 YAML, per point
+    if per_row == 0:
+        return
+    # The files stream to disk; the bound is on the disk they fill (held to the memory budget)
+    # and on the time to format them.
+    budget.require(
+        f"setpoint files at the {plan.program.period:g} s period",
+        n,
+        bytes_per_sample=per_row,
+        seconds_per_sample=2e-5,
+        cause="period",
+        hint="raise the program's period, or leave the files out with --outputs",
+    )
+
+
+# ---------------------------------------------------------------------------- commands
 def cmd_plan(args: argparse.Namespace) -> int:
     """``armtraj plan PROGRAM -o DIR``."""
-    from armtraj.report.output_dir import atomic_output_dir
+    out = _output_dir(args, "plan", [args.program])
+    budget = _budget(args)
+    outputs = _outputs(args)
     from armtraj.report.plan_report import write_plan_outputs
 
-    bar = _bar()
-    try:
-        plan, checks = _plan(args.program, bar)
-        bar(0.9, "writing outputs")
-        with atomic_output_dir(args.output) as tmp:
-            write_plan_outputs(plan, checks, tmp)
-    finally:
-        bar.close()
+    with _bar() as bar:
+        plan, checks = _plan(args.program, bar, budget)
+        _check_output_budget(plan, budget, outputs)
+        with out.writing() as tmp:
+            write_plan_outputs(
+                plan,
+                checks,
+                tmp,
+                outputs=outputs,
+                frame_id=args.frame_id,
+                progress=lambda f, m: bar(0.7 + 0.3 * f, m),
+            )
     print(
         f"planned {len(plan.moves)} moves of {plan.program.name}: {plan.duration:.6g} s "
         f"(computed in {plan.compute_time:.3g} s) -> {args.output}"
@@ -129,11 +266,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
 def cmd_check(args: argparse.Namespace) -> int:
     """``armtraj check PROGRAM``: validate, plan and check; write nothing."""
-    bar = _bar()
-    try:
-        plan, checks = _plan(args.program, bar)
-    finally:
-        bar.close()
+    with _bar() as bar:
+        plan, checks = _plan(args.program, bar, _budget(args))
     print(f"{plan.program.source}: OK, {len(plan.moves)} moves, {plan.duration:.6g} s")
     for pm, rep in zip(plan.moves, checks, strict=True):
         worst = rep.worst
@@ -148,11 +282,11 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     """``armtraj simulate PROGRAM --controller NAME -o DIR``."""
-    from armtraj.program.simulate import SimulationOptions, simulate_plan, validate_options
-    from armtraj.report.output_dir import atomic_output_dir
-    from armtraj.report.plan_report import write_plan_outputs
-    from armtraj.report.tracking_report import tracking_outputs
+    from armtraj.program.simulate import SimulationOptions, validate_options
 
+    for key, value in _simulate_defaults().items():
+        if getattr(args, key) is None:
+            setattr(args, key, value)
     options = SimulationOptions(
         controller=args.controller,
         payload_mass=args.payload_mass,
@@ -164,50 +298,67 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         rate=args.rate,
         interpolation=args.interpolation,
         bandwidth_hz=args.bandwidth,
+        tool_force_time=args.force_time,
+        hold_time=args.hold_time,
+        settle_time=args.settle_time,
     )
     validate_options(options)
-    bar = _bar()
-    try:
-        plan, checks = _plan(args.program, bar)
-        result = simulate_plan(plan, options, progress=lambda f, m: bar(0.3 + 0.6 * f, m))
+    out = _output_dir(args, "simulate", [args.program])
+    budget = _budget(args)
+    outputs = _outputs(args)
+    from armtraj.program.simulate import simulate_plan
+    from armtraj.report.plan_report import write_plan_outputs
+    from armtraj.report.tracking_report import tracking_outputs
+
+    with _bar() as bar:
+        plan, checks = _plan(args.program, bar, budget)
+        _check_output_budget(plan, budget, outputs)
+        result = simulate_plan(
+            plan, options, progress=lambda f, m: bar(0.65 + 0.3 * f, m), budget=budget
+        )
         bar(0.95, "writing outputs")
         g_p, g_v = plan.program.g_p, plan.program.g_v
-        with atomic_output_dir(args.output) as tmp:
+        with out.writing() as tmp:
             sections, metrics = tracking_outputs(
-                {args.controller: result}, tmp, g_p=g_p, g_v=g_v, options=options.as_dict()
+                {args.controller: result}, tmp, g_p=g_p, g_v=g_v, options=options.as_dict(),
+                plots="plots" in outputs,
             )
             write_plan_outputs(
                 plan,
                 checks,
                 tmp,
+                outputs=outputs,
+                frame_id=args.frame_id,
                 extra_sections=sections,
                 extra_summary={"tracking": metrics[args.controller]},
                 title=f"armtraj simulate: {plan.program.name} ({args.controller})",
             )
-    finally:
-        bar.close()
     m = metrics[args.controller]
+    passed = bool(m["passed"])
     print(
-        f"simulated {plan.program.name} with {args.controller}: largest position error "
-        f"{m['max_position_error_mm']:.4g} mm (g_p {1e3 * g_p:g} mm), velocity error "
-        f"{m['max_velocity_error_m_s']:.4g} m/s (g_v {g_v:g}) -> {args.output}"
+        f"{m['verdict']}: {plan.program.name} with {args.controller}: largest "
+        f"position error {m['max_position_error_mm']:.4g} mm (g_p {1e3 * g_p:g} mm"
+        f"{'' if m['within_g_p'] else ', missed'}), velocity error "
+        f"{m['max_velocity_error_m_s']:.4g} m/s (g_v {g_v:g}"
+        f"{'' if m['within_g_v'] else ', missed'}) -> {args.output}"
     )
+    if m.get("diverged"):
+        print(f"  the tracking diverged: {m['divergence']}")
+    if not passed and args.fail_on_miss:
+        return EXIT_TRACKING_MISS
     return 0
 
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
     """``armtraj reproduce -o DIR``: the paper's experiment end to end."""
-    from armtraj.report.output_dir import atomic_output_dir
+    out = _output_dir(args, "reproduce")
     from armtraj.report.paper_report import run_paper, write_paper_outputs
 
-    bar = _bar()
-    try:
+    with _bar() as bar:
         results = run_paper(progress=bar)
         bar(0.97, "writing outputs")
-        with atomic_output_dir(args.output) as tmp:
+        with out.writing() as tmp:
             summary = write_paper_outputs(results, tmp)
-    finally:
-        bar.close()
     opt, trap = summary["optimal"]["duration_s"], summary["trapezoid"]["duration_s"]
     print(
         f"paper Table 1: time-optimal {opt:.4f} s, trapezoid {trap:.4f} s, ratio "
@@ -252,29 +403,28 @@ def _demo_kinematics() -> None:
 def cmd_demo(args: argparse.Namespace) -> int:
     """``armtraj demo [-o DIR]``: the paper pose's kinematics, then ``reproduce -o DIR/paper``."""
     _demo_kinematics()
-    ns = argparse.Namespace(output=str(Path(args.output) / "paper"))
+    ns = argparse.Namespace(**{**vars(args), "output": str(Path(args.output) / "paper")})
     return cmd_reproduce(ns)
 
 
 # ---------------------------------------------------------------------------- parsing
-def _positive_float(text: str) -> float:
+def _number(text: str, *, lower: float, strict: bool, what: str) -> float:
     try:
         v = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
+    ok = math.isfinite(v) and (v > lower if strict else v >= lower)
+    if not ok:
+        raise argparse.ArgumentTypeError(f"expected a finite number {what}, got {text!r}")
     return v
+
+
+def _positive_float(text: str) -> float:
+    return _number(text, lower=0.0, strict=True, what="> 0")
 
 
 def _nonneg_float(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(v) or v < 0:
-        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
-    return v
+    return _number(text, lower=0.0, strict=False, what=">= 0")
 
 
 def _vector3(text: str) -> tuple[float, float, float]:
@@ -288,12 +438,107 @@ def _vector3(text: str) -> tuple[float, float, float]:
     return vals  # type: ignore[return-value]
 
 
+def _output_kinds(text: str) -> tuple[str, ...]:
+    kinds = tuple(k.strip() for k in text.split(",") if k.strip())
+    bad = [k for k in kinds if k not in OUTPUT_CHOICES]
+    if bad:
+        raise argparse.ArgumentTypeError(
+            f"unknown output {bad[0]!r}; choose from {','.join(OUTPUT_CHOICES)}"
+        )
+    return kinds
+
+
+def _frame_id(text: str) -> str:
+    if not text or any(c.isspace() for c in text) or not text.isprintable():
+        raise argparse.ArgumentTypeError(f"expected a frame name without spaces, got {text!r}")
+    return text
+
+
+class _Help(argparse.HelpFormatter):
+    """Shows every option's default in ``--help`` (flags, counts and required options aside)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        d = action.default
+        if (
+            "default" in text
+            or action.required
+            or d is None
+            or d is argparse.SUPPRESS
+            or isinstance(d, bool)
+            or isinstance(action, argparse._CountAction)
+            or not action.option_strings
+        ):
+            return text
+        return text + " (default: %(default)s)"
+
+
+def _common(p: argparse.ArgumentParser, *, outputs: bool, budget: bool) -> None:
+    """Options every command shares: verbosity here too (before or after the command)."""
+    p.add_argument(
+        "-v", "--verbose", action="count", default=0, dest="verbose_sub",
+        help="log more (-vv: debug); also accepted before the command",
+    )
+    if budget:
+        from_budget = _budget_defaults()
+        p.add_argument(
+            "--memory-budget", type=_positive_float, default=from_budget[0], metavar="MB",
+            help="refuse work estimated to need more memory than this, MiB",
+        )
+        p.add_argument(
+            "--time-budget", type=_positive_float, default=from_budget[1], metavar="S",
+            help="refuse a stage estimated to take longer than this, s",
+        )
+    if outputs:
+        p.add_argument("-o", "--output", required=True, help="output folder")
+        p.add_argument(
+            "--force", action="store_true",
+            help="write into a non-empty folder that is not an armtraj output, adding the "
+            "outputs beside what is there (nothing of yours is removed)",
+        )
+
+
+def _file_outputs(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--outputs", type=_output_kinds, default=None, metavar="LIST",
+        help=f"comma-separated outputs to write, from {','.join(OUTPUT_CHOICES)} "
+        "(summary.json is always written; default: all)",
+    )
+    p.add_argument("--no-plots", action="store_true", help="write no figures")
+    p.add_argument("--no-report", action="store_true", help="write no report.html")
+    p.add_argument(
+        "--frame-id", type=_frame_id, default=DEFAULT_FRAME_ID, metavar="NAME",
+        help="frame_id of the ROS 2 trajectory's header",
+    )
+
+
+def _simulate_defaults() -> dict[str, Any]:
+    from armtraj.sim.simulate import (
+        SCENARIO_BANDWIDTH_HZ,
+        SCENARIO_HOLD_TIME_S,
+        SCENARIO_SETTLE_TIME_S,
+    )
+
+    return {
+        "bandwidth": SCENARIO_BANDWIDTH_HZ,
+        "hold_time": SCENARIO_HOLD_TIME_S,
+        "settle_time": SCENARIO_SETTLE_TIME_S,
+    }
+
+
+def _budget_defaults() -> tuple[float, float]:
+    from armtraj.budget import DEFAULT_MEMORY_BYTES, DEFAULT_SECONDS
+
+    return DEFAULT_MEMORY_BYTES / 1024**2, DEFAULT_SECONDS
+
+
 def _parser() -> _Parser:
     from armtraj import __version__
 
     p = _Parser(
         prog="armtraj",
         description="Time-optimal, limit-true motions for 6-axis arms: plan, check, simulate.",
+        formatter_class=_Help,
     )
     p.add_argument("--version", action="version", version=f"armtraj {__version__}")
     p.add_argument("-v", "--verbose", action="count", default=0, help="log more (-vv: debug)")
@@ -301,104 +546,109 @@ def _parser() -> _Parser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
 
-    sp = sub.add_parser("plan", help="plan a motion program and write its outputs")
+    def command(name: str, help_text: str) -> argparse.ArgumentParser:
+        return sub.add_parser(name, help=help_text, description=help_text, formatter_class=_Help)
+
+    sp = command("plan", "plan a motion program and write its outputs")
     sp.add_argument("program", help="motion program (.yaml)")
-    sp.add_argument("-o", "--output", required=True, help="output folder")
+    _common(sp, outputs=True, budget=True)
+    _file_outputs(sp)
     sp.set_defaults(func=cmd_plan)
 
-    sc = sub.add_parser(
-        "check", help="validate a program and check its feasibility (writes nothing)"
-    )
+    sc = command("check", "validate a program and check its feasibility (writes nothing)")
     sc.add_argument("program", help="motion program (.yaml)")
+    _common(sc, outputs=False, budget=True)
     sc.set_defaults(func=cmd_check)
 
-    ss = sub.add_parser("simulate", help="plan, then track the motion on the MuJoCo plant")
+    ss = command("simulate", "plan, then track the motion on the MuJoCo plant")
     ss.add_argument("program", help="motion program (.yaml)")
     ss.add_argument(
         "--controller",
         required=True,
         help="controller: pid, pd_gravity, computed_torque, sliding_mode or adaptive",
     )
-    ss.add_argument("-o", "--output", required=True, help="output folder")
+    _common(ss, outputs=True, budget=True)
+    _file_outputs(ss)
     ss.add_argument(
-        "--payload-mass",
-        type=_nonneg_float,
-        default=None,
-        metavar="KG",
-        help="a load on the plant the controller is not told about, kg",
+        "--payload-mass", type=_nonneg_float, default=None, metavar="KG",
+        help="a load on the plant the controller is not told about, kg (default: none)",
     )
     ss.add_argument(
-        "--load-change-time",
-        type=_nonneg_float,
-        default=None,
-        metavar="S",
+        "--load-change-time", type=_nonneg_float, default=None, metavar="S",
         help="when that load is attached, s (default: from the start)",
     )
     ss.add_argument(
-        "--friction",
-        type=_nonneg_float,
-        default=0.0,
-        metavar="FACTOR",
+        "--friction", type=_nonneg_float, default=0.0, metavar="FACTOR",
         help="unmodelled extra joint friction, a multiple of the model's own",
     )
     ss.add_argument(
-        "--tool-force",
-        type=_vector3,
-        default=None,
-        metavar="FX,FY,FZ",
-        help="constant force on the tool in the base frame, N",
+        "--tool-force", type=_vector3, default=None, metavar="FX,FY,FZ",
+        help="constant force on the tool in the base frame, N (default: none)",
     )
     ss.add_argument(
-        "--noise",
-        type=_nonneg_float,
-        default=0.0,
-        metavar="NM",
+        "--force-time", type=_nonneg_float, default=0.0, metavar="S",
+        help="when that force starts (a step), s from the start of the motion",
+    )
+    ss.add_argument(
+        "--noise", type=_nonneg_float, default=0.0, metavar="NM",
         help="standard deviation of white joint torque noise, N*m",
     )
     ss.add_argument("--seed", type=int, default=0, help="seed of the noise")
     ss.add_argument(
-        "--rate",
-        type=_positive_float,
-        default=1000.0,
-        metavar="HZ",
+        "--rate", type=_positive_float, default=1000.0, metavar="HZ",
         help="servo (controller) rate, Hz",
     )
     ss.add_argument(
-        "--interpolation",
-        default="cubic",
-        metavar="KIND",
+        "--interpolation", default="cubic", metavar="KIND",
         help="servo reference from the setpoints: exact, cubic or quintic",
     )
     ss.add_argument(
-        "--bandwidth",
-        type=_positive_float,
-        default=None,
-        metavar="HZ",
-        help="closed-loop bandwidth the controller is tuned to, Hz",
+        "--bandwidth", type=_positive_float, default=None, metavar="HZ",
+        help="natural frequency the PD-type loops are tuned to, Hz; the PID is tuned to the "
+        "same loop crossover (0.673 times it) (default: %(default)s, the paper scenario's)",
+    )
+    ss.add_argument(
+        "--hold-time", type=_nonneg_float, default=None, metavar="S",
+        help="time the start is held, drives on, before the motion (not recorded), s "
+        "(default: %(default)s)",
+    )
+    ss.add_argument(
+        "--settle-time", type=_nonneg_float, default=None, metavar="S",
+        help="time simulated after the end of the motion, s (default: %(default)s)",
+    )
+    ss.add_argument(
+        "--fail-on-miss", action="store_true",
+        help=f"exit with code {EXIT_TRACKING_MISS} when the tracking misses g_p or g_v "
+        "(FAIL); the outputs are written either way",
     )
     ss.set_defaults(func=cmd_simulate)
+    cast(_Parser, ss).lazy_defaults = _simulate_defaults
 
-    sr = sub.add_parser("reproduce", help="the paper's experiment end to end")
-    sr.add_argument("-o", "--output", required=True, help="output folder")
+    sr = command("reproduce", "the paper's experiment end to end")
+    _common(sr, outputs=True, budget=False)
     sr.set_defaults(func=cmd_reproduce)
 
-    sb = sub.add_parser("robots", help="list the built-in robots with their sources")
+    sb = command("robots", "list the built-in robots with their sources")
+    _common(sb, outputs=False, budget=False)
     sb.set_defaults(func=cmd_robots)
 
-    sd = sub.add_parser("demo", help="PUMA 560 kinematics, then reproduce into DIR/paper")
-    sd.add_argument("-o", "--output", default="out", help="output folder (default: out)")
+    sd = command("demo", "PUMA 560 kinematics, then reproduce into DIR/paper")
+    _common(sd, outputs=False, budget=False)
+    sd.add_argument("-o", "--output", default="out", help="output folder")
+    sd.add_argument("--force", action="store_true", help="as for reproduce")
     sd.set_defaults(func=cmd_demo)
     return p
 
 
 def _configure_logging(verbosity: int) -> None:
-    level = logging.ERROR if verbosity <= 0 else logging.INFO if verbosity == 1 else logging.DEBUG
+    level = logging.WARNING if verbosity <= 0 else logging.INFO if verbosity == 1 else logging.DEBUG
     handler = logging.StreamHandler(sys.stderr)
     handler.setFormatter(logging.Formatter("%(levelname)s %(name)s: %(message)s"))
     root = logging.getLogger("armtraj")
     root.handlers[:] = [h for h in root.handlers if isinstance(h, logging.NullHandler)]
     root.addHandler(handler)
-    root.setLevel(level)
+    # Without -v only errors reach stderr: a user error is the one line main() prints.
+    root.setLevel(level if verbosity > 0 else logging.ERROR)
     logging.captureWarnings(True)
     pw = logging.getLogger("py.warnings")
     pw.handlers[:] = [handler]
@@ -410,6 +660,22 @@ def _one_line(text: str) -> str:
     return " ".join(str(text).split())
 
 
+def _raise_terminated(signum: int, frame: FrameType | None) -> None:
+    raise Terminated(signum)
+
+
+def _install_signal_handlers() -> dict[int, Any]:
+    """SIGTERM and SIGHUP unwind like Ctrl-C (the main thread only); returns the old handlers."""
+    old: dict[int, Any] = {}
+    if threading.current_thread() is not threading.main_thread():
+        return old
+    for name in ("SIGTERM", "SIGHUP"):
+        sig = getattr(signal, name, None)
+        if sig is not None:
+            old[sig] = signal.signal(sig, _raise_terminated)
+    return old
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line.
 
@@ -417,17 +683,29 @@ def main(argv: Sequence[str] | None = None) -> int:
         argv: Arguments without the program name (default ``sys.argv[1:]``).
 
     Returns:
-        The exit code: 0 success, 2 user error, 1 internal fault.
+        The exit code: 0 success, 2 user error, 3 tracking FAIL with ``--fail-on-miss``,
+        1 internal fault, 128 + the signal number when interrupted.
     """
-    parser = _parser()
+    old_handlers = _install_signal_handlers()
     try:
+        return _main(argv)
+    finally:
+        for sig, handler in old_handlers.items():
+            signal.signal(sig, handler)
+
+
+def _main(argv: Sequence[str] | None) -> int:
+    try:
+        parser = _parser()
         args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
     except UsageError as exc:
         print(f"error: {_one_line(str(exc))} (see armtraj --help)", file=sys.stderr)
         return 2
     except SystemExit as exc:  # --help and --version
         return int(exc.code or 0) if not isinstance(exc.code, str) else 2
-    _configure_logging(args.verbose)
+    except (KeyboardInterrupt, Terminated):
+        return 130
+    _configure_logging(args.verbose + getattr(args, "verbose_sub", 0))
     func: Callable[[argparse.Namespace], int] = args.func
     try:
         return func(args)
@@ -443,9 +721,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         name = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
         print(f"error: {_one_line(name + (exc.strerror or str(exc)))}", file=sys.stderr)
         return 2
+    except MemoryError:
+        # The budget estimates are meant to refuse such work up front; this is the last guard.
+        log.debug("out of memory", exc_info=True)
+        err = BudgetError("out of memory: the run needed more memory than the machine gave it; "
+                          "lower --memory-budget, raise the period or shorten the motion",
+                          cause="memory")
+        print(f"error: {err.message}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)
         return 130
+    except Terminated as exc:
+        name = signal.Signals(exc.signum).name
+        print(f"error: stopped by {name}; nothing was written", file=sys.stderr)
+        return 128 + exc.signum
     except Exception as exc:  # noqa: BLE001 - the last line of defence of the command line
         if args.debug:
             traceback.print_exc()

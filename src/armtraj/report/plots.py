@@ -283,8 +283,8 @@ def plot_joint_quantity(
             _move_boundaries(ax, data)
             ax.set_title(f"joint {j + 1} ({data.joint_names[j]})")
             ax.set_ylabel(f"[{u}]")
-        for k, ax in enumerate(used):
-            if k + ncols >= len(used):  # the lowest panel of its column
+        for i_ax, ax in enumerate(used):
+            if i_ax + ncols >= len(used):  # the lowest panel of its column
                 ax.set_xlabel("time [s]")
                 ax.tick_params(labelbottom=True)
         _figure_legend(fig, used)
