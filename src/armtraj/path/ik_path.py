@@ -34,6 +34,7 @@ Failures are the matching errors with where along the path they happen (``s``, `
 
 from __future__ import annotations
 
+import logging
 import math
 import re
 from typing import TYPE_CHECKING, Any
@@ -65,6 +66,8 @@ _INITIAL_STEP_M = 0.03
 _INITIAL_STEP_RAD = 0.25
 #: Where inside each segment the interpolation is checked (fractions of the segment).
 _CHECK_FRACTIONS = np.array([0.25, 0.5, 0.75])
+log = logging.getLogger(__name__)
+
 #: Bound on the refinement rounds (each splits the failing segments in 2 to _MAX_SPLIT parts).
 _MAX_ROUNDS = 60
 _MAX_SPLIT = 8
@@ -531,6 +534,10 @@ def joint_path_from_cartesian(
         # Split each failing segment into the number of parts its error order asks for.
         seg = np.repeat(np.arange(h.size), n_parts - 1)
         offs = np.concatenate([np.arange(1, m) / m for m in n_parts if m > 1])
+        if log.isEnabledFor(logging.DEBUG):
+            log.debug("IK along %s: %d of %d segments fail (largest position error %.3g m, "
+                      "rate error %.3g): %d knots added", cpath.kind, int(bad.sum()), h.size,
+                      float(err_p.max()), float(max(err_d1.max(), err_d2.max())), seg.size)
         s_k = np.sort(np.concatenate([s_k, s_k[seg] + h[seg] * offs]))
     text, where = _where(cpath, 0.0, move)
     raise ArmtrajError(

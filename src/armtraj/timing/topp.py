@@ -749,6 +749,12 @@ def solve_time_optimal(
                 scaling, scaling.grid, scaling.x, scaling.u, _names(setup, active),
                 float(worst.max()) if worst.size else 0.0, it, n_check,
             )
+        if log.isEnabledFor(logging.DEBUG):
+            log.debug("time-optimal round %d: %d intervals, duration %.9g s, %d over a limit "
+                      "(largest ratio %.9g): %d split, %d tightened%s", it, grid.size - 1,
+                      scaling.duration, int(bad.sum()), float(worst.max()) if worst.size else 0.0,
+                      int(split.sum()), int(np.count_nonzero(kappa < 1.0)),
+                      ", viscous term re-linearised" if relin else "")
         prev_duration = scaling.duration
         if setup.has_viscous:
             lin_grid, lin_x = grid, scaling.x.copy()
