@@ -121,9 +121,11 @@ CASES = [
          {"p.yaml": GOOD, "notes.txt": "mine"}, says=("holds p.yaml",)),
     Case("output holds a user's files", ["plan", "p.yaml", "-o", "data"],
          {"p.yaml": GOOD, "data/measurements.csv": "1,2,3\n"}, says=("--force",)),
-    Case("--force adds beside a user's files", ["plan", "p.yaml", "-o", "data", "--force"],
+    Case("--force adds beside a user's files",
+         ["plan", "p.yaml", "-o", "data", "--force", "--no-plots"],
          {"p.yaml": GOOD, "data/measurements.csv": "1,2,3\n"}, code=0, out="data"),
-    Case("--force never overwrites a user's file", ["plan", "p.yaml", "-o", "data", "--force"],
+    Case("--force never overwrites a user's file",
+         ["plan", "p.yaml", "-o", "data", "--force", "--no-plots"],
          {"p.yaml": GOOD, "data/summary.json": "{}"}, says=("not written by armtraj",)),
     Case("unknown output kind", ["plan", "p.yaml", "-o", "o", "--outputs", "csv,pdf"],
          {"p.yaml": GOOD}, says=("pdf",)),
@@ -181,9 +183,9 @@ def test_a_second_run_replaces_its_own_output_and_keeps_a_user_file_it_finds(tmp
     assert not (tmp_path / "o" / "report.html").exists()  # an output of ours, no longer made
     assert (tmp_path / "o" / "summary.json").read_text() != "" and first
     (tmp_path / "o" / "my_notes.txt").write_text("mine")
-    r = run_cli(["plan", "p.yaml", "-o", "o"], tmp_path)
+    r = run_cli(["plan", "p.yaml", "-o", "o", "--no-plots"], tmp_path)
     assert r.returncode == 2 and "my_notes.txt" in r.stderr
-    r = run_cli(["plan", "p.yaml", "-o", "o", "--force"], tmp_path)
+    r = run_cli(["plan", "p.yaml", "-o", "o", "--force", "--no-plots"], tmp_path)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "o" / "my_notes.txt").read_text() == "mine"
     assert (tmp_path / "o" / "report.html").exists()

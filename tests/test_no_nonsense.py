@@ -18,7 +18,7 @@ from armtraj.errors import ArmtrajError, BudgetError, UnlimitedMotionError, Unre
 from armtraj.limits import Limits
 from armtraj.path.joint import JointLine
 from armtraj.program import parse_program, plan_program
-from armtraj.retime import retime
+from armtraj import retime
 from armtraj.timing.topp import solve_time_optimal
 from armtraj.tolerances import LIMIT_RTOL
 from armtraj.trajectory.moves import ptp_move

@@ -9,3 +9,21 @@ def test_paper_start_point():
     T = r.fk(np.radians([0, 45, -180, 0, 45, 0]))
     np.testing.assert_allclose(T[:3, 3], [0.5963, -0.1501, -0.0144], atol=5e-5)
     np.testing.assert_allclose(T[:3, :3], [[0, 0, 1], [0, 1, 0], [-1, 0, 0]], atol=1e-12)
+
+
+def test_import_is_light_and_public_names_load_on_first_use():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, armtraj\n"
+        "heavy = [m for m in ('numpy', 'numba', 'scipy', 'matplotlib', 'mujoco')\n"
+        "         if m in sys.modules]\n"
+        "assert heavy == [], heavy\n"
+        "import armtraj.retiming, armtraj.report.output_dir\n"
+        "assert callable(armtraj.retime) and armtraj.retime.__module__ == 'armtraj.retiming'\n"
+        "assert 'matplotlib' not in sys.modules\n"
+        "assert armtraj.load_robot('puma560').dof == 6 and 'Limits' in dir(armtraj)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr

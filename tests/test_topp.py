@@ -10,7 +10,7 @@ import armtraj
 from armtraj.errors import ArmtrajError, InfeasibleError
 from armtraj.limits import Limits
 from armtraj.path.joint import JointLine, JointSpline
-from armtraj.retime import retime
+from armtraj import retime
 from armtraj.robot.model import Payload
 from armtraj.timing import topp
 from armtraj.timing.topp import Backend, solve_time_optimal

@@ -7,10 +7,10 @@ when something needs them.
 
 from __future__ import annotations
 
-import importlib
 import logging
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from armtraj._lazy import lazy_names
 from armtraj.errors import (
     ArmtrajError,
     BudgetError,
@@ -27,7 +27,7 @@ from armtraj.errors import (
 if TYPE_CHECKING:  # pragma: no cover
     from armtraj.budget import Budget
     from armtraj.limits import Limits
-    from armtraj.retime import retime
+    from armtraj.retiming import retime
     from armtraj.robot import Robot, list_robots, load_robot
 
 logging.getLogger(__name__).addHandler(logging.NullHandler())
@@ -41,7 +41,7 @@ _LAZY = {
     "Robot": "armtraj.robot",
     "list_robots": "armtraj.robot",
     "load_robot": "armtraj.robot",
-    "retime": "armtraj.retime",
+    "retime": "armtraj.retiming",
 }
 
 __all__ = [
@@ -64,14 +64,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'armtraj' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy_names('armtraj', _LAZY, globals())

@@ -1,7 +1,5 @@
 """``python -m armtraj``: the command line (see :mod:`armtraj.cli`)."""
 
-import sys
+from armtraj.cli import run
 
-from armtraj.cli import main
-
-sys.exit(main())
+run()

@@ -36,7 +36,7 @@ from typing import Any, NoReturn, TextIO, cast
 
 from armtraj.errors import ArmtrajError, BudgetError, InfeasibleError
 
-__all__ = ["EXIT_TRACKING_MISS", "ProgressBar", "main"]
+__all__ = ["EXIT_TRACKING_MISS", "ProgressBar", "main", "run"]
 
 log = logging.getLogger("armtraj.cli")
 
@@ -243,11 +243,11 @@ def cmd_plan(args: argparse.Namespace) -> int:
     out = _output_dir(args, "plan", [args.program])
     budget = _budget(args)
     outputs = _outputs(args)
-    from armtraj.report.plan_report import write_plan_outputs
-
     with _bar() as bar:
         plan, checks = _plan(args.program, bar, budget)
         _check_output_budget(plan, budget, outputs)
+        from armtraj.report.plan_report import write_plan_outputs
+
         with out.writing() as tmp:
             write_plan_outputs(
                 plan,
@@ -307,8 +307,6 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     budget = _budget(args)
     outputs = _outputs(args)
     from armtraj.program.simulate import simulate_plan
-    from armtraj.report.plan_report import write_plan_outputs
-    from armtraj.report.tracking_report import tracking_outputs
 
     with _bar() as bar:
         plan, checks = _plan(args.program, bar, budget)
@@ -317,6 +315,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             plan, options, progress=lambda f, m: bar(0.65 + 0.3 * f, m), budget=budget
         )
         bar(0.95, "writing outputs")
+        from armtraj.report.plan_report import write_plan_outputs
+        from armtraj.report.tracking_report import tracking_outputs
+
         g_p, g_v = plan.program.g_p, plan.program.g_v
         with out.writing() as tmp:
             sections, metrics = tracking_outputs(
@@ -747,5 +748,20 @@ def _main(argv: Sequence[str] | None) -> int:
         return 1
 
 
+def run() -> NoReturn:
+    """The process entry point (``armtraj`` and ``python -m armtraj``): :func:`main`, then exit.
+
+    Before the interpreter shuts down, every object is moved out of the garbage collector's
+    reach (``gc.freeze``): the final collection over the compiled kernels' and the libraries'
+    objects would otherwise add about half a second to every run. Only for a process that ends
+    here; :func:`main` itself leaves the collector alone.
+    """
+    import gc
+
+    code = main()
+    gc.freeze()
+    sys.exit(code)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run()

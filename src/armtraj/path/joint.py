@@ -6,7 +6,6 @@ import enum
 
 import numba
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from armtraj._typing import ArrayLike, FloatArray
 from armtraj.errors import ArmtrajError
@@ -147,6 +146,8 @@ class JointSpline(JointPath):
         else:
             bc = end.value
         self.s_knots, self.q_knots, self.end = s, q, end
+        from scipy.interpolate import CubicSpline  # imported on first use: 0.5 s
+
         self._cs = CubicSpline(s, q, bc_type=bc, axis=0)
         self._d1 = self._cs.derivative(1)
         self._d2 = self._cs.derivative(2)

@@ -16,6 +16,8 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import os
+import signal
 from collections.abc import Callable, Collection, Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -767,10 +769,8 @@ def write_plan_outputs(
         specs = _figure_specs(plan, checks, dense, hidden)
         plots = out / "plots"
         plots.mkdir(exist_ok=True)
-        for k, (name, caption, build) in enumerate(specs):
-            stages("plots", k / len(specs), f"drawing {name}")
-            save_png(build(), plots / name)
-            pngs.append((name, caption, (plots / name).read_bytes()))
+        draw_figures(specs, plots, lambda f, m: stages("plots", f, m))
+        pngs = [(name, caption, (plots / name).read_bytes()) for name, caption, _ in specs]
         stages("plots", 1.0, "figures drawn")
     if "report" in kinds:
         stages("report", 0.0, "writing report.html")
@@ -783,6 +783,59 @@ def write_plan_outputs(
         )
     stages("report", 1.0, "outputs written")
     return summary
+
+
+#: Smallest number of figures worth drawing in two processes.
+PARALLEL_FIGURES = 3
+
+
+def draw_figures(
+    specs: Sequence[tuple[str, str, Callable[[], Any]]],
+    folder: Path,
+    progress: Callable[[float, str], None] | None = None,
+) -> None:
+    """Build and save every figure of ``specs`` as ``folder / name``.
+
+    Saving is Matplotlib's rendering, single-threaded and most of the cost of a plan's outputs.
+    On a machine with two or more cores (and ``os.fork``), a forked child draws every second
+    figure while this process draws the others: the figures are the same, the time about half.
+    A child that fails or is killed leaves its figures to this process; an exception or a
+    signal here stops the child before it is raised.
+
+    Args:
+        specs: ``(file name, caption, build)`` with ``build()`` returning the figure.
+        folder: Where the PNG files go.
+        progress: Called with (fraction, label) before each figure this process draws.
+    """
+
+    def draw(part: Sequence[tuple[str, str, Callable[[], Any]]], report: bool) -> None:
+        for k, (name, _, build) in enumerate(part):
+            if report and progress is not None:
+                progress(k / max(len(part), 1), f"drawing {name}")
+            save_png(build(), folder / name)
+
+    if len(specs) < PARALLEL_FIGURES or (os.cpu_count() or 1) < 2 or not hasattr(os, "fork"):
+        draw(specs, True)
+        return
+    theirs, ours = list(specs[1::2]), list(specs[0::2])
+    pid = os.fork()
+    if pid == 0:  # the child: draw, then leave at once (no atexit, no buffers of the parent)
+        code = 1
+        try:
+            draw(theirs, False)
+            code = 0
+        finally:
+            os._exit(code)
+    try:
+        draw(ours, True)
+        _, status = os.waitpid(pid, 0)
+    except BaseException:
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+        raise
+    missing = [spec for spec in theirs if not (folder / spec[0]).is_file()]
+    if os.waitstatus_to_exitcode(status) != 0 or missing:
+        draw(theirs, False)  # the child's part, drawn here after all
 
 
 def figure_bytes(fig: Any) -> bytes:
