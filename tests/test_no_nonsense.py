@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 
 import armtraj
+from armtraj import retime
 from armtraj.budget import Budget
 from armtraj.errors import ArmtrajError, BudgetError, UnlimitedMotionError, UnreachableError
 from armtraj.limits import Limits
 from armtraj.path.joint import JointLine
 from armtraj.program import parse_program, plan_program
-from armtraj import retime
 from armtraj.timing.topp import solve_time_optimal
 from armtraj.tolerances import LIMIT_RTOL
 from armtraj.trajectory.moves import ptp_move

@@ -7,10 +7,10 @@ import pytest
 from scipy.optimize import linprog
 
 import armtraj
+from armtraj import retime
 from armtraj.errors import ArmtrajError, InfeasibleError
 from armtraj.limits import Limits
 from armtraj.path.joint import JointLine, JointSpline
-from armtraj import retime
 from armtraj.robot.model import Payload
 from armtraj.timing import topp
 from armtraj.timing.topp import Backend, solve_time_optimal
