@@ -50,6 +50,7 @@ _RC: dict[str, Any] = {
     "xtick.labelsize": 8,
     "ytick.labelsize": 8,
     "axes.grid": True,
+    "axes.grid.axis": "y",  # y only: grid lines are a quarter of the drawing time
     "grid.alpha": 0.3,
     "grid.linewidth": 0.6,
     "lines.linewidth": 1.4,
