@@ -11,6 +11,7 @@ import enum
 import numba
 import numpy as np
 
+from armtraj._kernel_cache import depends_on
 from armtraj._typing import FloatArray
 from armtraj.robot import _dynamics_nb
 from armtraj.robot.model import Robot
@@ -82,9 +83,9 @@ def slotine_li_reference(
         s[i] = qd[i] - v[i]
 
 
-# Not cached: Numba's cache only tracks this file, and this calls the dynamics kernels of
-# armtraj.robot._dynamics_nb, whose changes a cached copy would not see.
-@numba.njit(cache=False)
+# Cached on disk; it calls the dynamics kernels of armtraj.robot._dynamics_nb, so its cache is
+# renewed when that file changes (depends_on below).
+@numba.njit(cache=True)
 def slotine_li_feedforward(
     arrays: KernelArrays,
     q: FloatArray,
@@ -111,6 +112,9 @@ def slotine_li_feedforward(
     for i in range(n):
         tau[i] = tau[i] + 0.25 * (hp[i] - hm[i])
     return tau
+
+
+depends_on(slotine_li_feedforward, _dynamics_nb)
 
 
 class NominalModel:

@@ -29,7 +29,9 @@ from typing import Any
 import numba
 import numpy as np
 
+from armtraj._kernel_cache import depends_on
 from armtraj._typing import ArrayLike, FloatArray
+from armtraj.control import _kernels, base
 from armtraj.control._kernels import (
     NominalModel,
     slotine_li_feedforward,
@@ -63,9 +65,8 @@ __all__ = [
 DEFAULT_ADAPTATION_GAIN: tuple[float, float, float] = (2000.0, 50.0, 2.0)
 
 
-# Not cached on disk, like the computed-torque kernel: it calls the dynamics kernels of
-# armtraj.robot._dynamics_nb, whose changes Numba's cache would not notice.
-@numba.njit(cache=False)
+# Cached on disk, renewed when a file whose kernels it calls changes (depends_on below).
+@numba.njit(cache=True)
 def _adaptive_kernel(
     C: FloatArray,
     jp: FloatArray,
@@ -112,6 +113,9 @@ def _adaptive_kernel(
         if pi_hat[0] < 0.0:
             pi_hat[0] = 0.0
     return tau
+
+
+depends_on(_adaptive_kernel, _dynamics_nb, _kernels, base)
 
 
 def payload_from_parameters(pi: ArrayLike) -> Payload:

@@ -20,7 +20,9 @@ from typing import Any
 import numba
 import numpy as np
 
+from armtraj._kernel_cache import depends_on
 from armtraj._typing import ArrayLike, FloatArray
+from armtraj.control import _kernels, base
 from armtraj.control._kernels import (
     FrictionCompensation,
     NominalModel,
@@ -34,9 +36,8 @@ from armtraj.robot.model import Robot
 __all__ = ["ComputedTorqueController", "computed_torque_reference"]
 
 
-# Not cached: Numba's cache only tracks this file, and the law calls the dynamics kernels of
-# armtraj.robot._dynamics_nb, whose changes a cached copy would not see (compiles in ~1 s).
-@numba.njit(cache=False)
+# Cached on disk, renewed when a file whose kernels it calls changes (depends_on below).
+@numba.njit(cache=True)
 def _ct_kernel(
     C: FloatArray,
     jp: FloatArray,
@@ -62,6 +63,9 @@ def _ct_kernel(
         tau += _dynamics_nb.friction(drv, qdr)
     saturate_inplace(tau, limit, saturated)
     return tau
+
+
+depends_on(_ct_kernel, _dynamics_nb, _kernels, base)
 
 
 _MODES = {FrictionCompensation.MEASURED: 0, FrictionCompensation.REFERENCE: 1,
