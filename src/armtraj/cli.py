@@ -237,15 +237,26 @@ def _check_output_budget(plan: Any, budget: Any, outputs: frozenset[str]) -> Non
     )
 
 
+def _setup(args: argparse.Namespace, command: str) -> tuple[Any, Any, frozenset[str]]:
+    """The checked output folder, the budget and the output kinds of a writing command."""
+    return _output_dir(args, command, [args.program]), _budget(args), _outputs(args)
+
+
+def _plan_for_outputs(
+    args: argparse.Namespace, bar: ProgressBar, budget: Any, outputs: frozenset[str]
+) -> tuple[Any, list[Any]]:
+    """:func:`_plan`, then the budget of the setpoint files it will write."""
+    plan, checks = _plan(args.program, bar, budget)
+    _check_output_budget(plan, budget, outputs)
+    return plan, checks
+
+
 # ---------------------------------------------------------------------------- commands
 def cmd_plan(args: argparse.Namespace) -> int:
     """``armtraj plan PROGRAM -o DIR``."""
-    out = _output_dir(args, "plan", [args.program])
-    budget = _budget(args)
-    outputs = _outputs(args)
+    out, budget, outputs = _setup(args, "plan")
     with _bar() as bar:
-        plan, checks = _plan(args.program, bar, budget)
-        _check_output_budget(plan, budget, outputs)
+        plan, checks = _plan_for_outputs(args, bar, budget, outputs)
         from armtraj.report.plan_report import write_plan_outputs
 
         with out.writing() as tmp:
@@ -303,14 +314,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         settle_time=args.settle_time,
     )
     validate_options(options)
-    out = _output_dir(args, "simulate", [args.program])
-    budget = _budget(args)
-    outputs = _outputs(args)
+    out, budget, outputs = _setup(args, "simulate")
     from armtraj.program.simulate import simulate_plan
 
     with _bar() as bar:
-        plan, checks = _plan(args.program, bar, budget)
-        _check_output_budget(plan, budget, outputs)
+        plan, checks = _plan_for_outputs(args, bar, budget, outputs)
         result = simulate_plan(
             plan, options, progress=lambda f, m: bar(0.65 + 0.3 * f, m), budget=budget
         )
