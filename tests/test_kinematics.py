@@ -216,3 +216,18 @@ def test_compiled_fk_rejects_bad_input() -> None:
         kinematics.fk(robot, np.zeros(5))
     with pytest.raises(ArmtrajError, match="finite"):
         kinematics.fk(robot, np.full(6, np.inf))
+
+
+def test_chain_arrays_are_read_only_and_rebuild_the_tool_pose() -> None:
+    """``robot.chain``: documented read-only arrays whose products give ``fk``."""
+    robot = armtraj.load_robot("puma560").with_base(transl(0.1, -0.2, 0.3))
+    ch = robot.chain
+    assert ch.dof == robot.dof
+    for arr in (ch.C0, ch.C1, ch.C2, ch.revolute, ch.offsets, ch.T_pre, ch.axes, ch.z_frames):
+        assert not arr.flags.writeable
+    q = np.random.default_rng(3).uniform(-1.0, 1.0, (5, robot.dof))
+    A = ch.joint_transforms(q)
+    T = np.broadcast_to(ch.base, (5, 4, 4))
+    for i in range(robot.dof):
+        T = T @ A[:, i]
+    np.testing.assert_allclose(T @ ch.tool, robot.fk(q), atol=1e-12)

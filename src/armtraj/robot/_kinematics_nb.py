@@ -7,11 +7,12 @@ loop over samples that LLVM vectorises:
 
 1. the block's joint angles and their sines and cosines (vectorised,
    :mod:`armtraj.robot._trig_nb`);
-2. the chain of ``Robot._z_chain``: fixed frames ``F_i`` between motions about (or along) the
-   local z axis. In the running product ``F_0 Z(θ_1) ... F_{i-1}`` the z column is joint ``i``'s
-   axis ``z_i`` and the origin a point ``p_i`` on it (base-reference frame); a rotation about z
-   only mixes two columns, a translation along z only moves the origin, and a DH link's frame
-   (``[[1, 0, 0, a], [0, c, -s, 0], [0, s, c, d]]``) multiplies only its non-zero terms;
+2. the chain's ``z_frames`` (:class:`~armtraj.robot.chain.KinematicChain`): fixed frames ``F_i``
+   between motions about (or along) the local z axis. In the running product ``F_0 Z(θ_1) ...
+   F_{i-1}`` the z column is joint ``i``'s axis ``z_i`` and the origin a point ``p_i`` on it
+   (base-reference frame); a rotation about z only mixes two columns, a translation along z only
+   moves the origin, and a DH link's frame (``[[1, 0, 0, a], [0, c, -s, 0], [0, s, c, d]]``)
+   multiplies only its non-zero terms;
 3. the velocity/acceleration recursion over the joints, from ``z_i``, ``p_i`` and the tool
    point ``p_n``. With ``r = p_{i+1} - p_i`` and ``ż_i = ω_{i-1} × z_i``:
 
@@ -228,7 +229,7 @@ def tool_state_kernel(
         q: ``(N, dof)`` joint positions, rad or m.
         qd: ``(N, dof)`` joint rates, rad/s or m/s.
         qdd: ``(N, dof)`` joint accelerations, rad/s² or m/s².
-        F: ``(dof + 1, 3, 4)`` the fixed frames of ``Robot._z_chain`` (base and tool folded in).
+        F: ``(dof + 1, 3, 4)`` ``robot.chain.z_frames`` (base and tool folded in).
         rev: ``(dof,)`` bool, revolute joints.
         off: ``(dof,)`` joint offsets, rad or m.
         T_out: ``(N, 4, 4)`` output tool poses, m.
@@ -274,7 +275,7 @@ def tool_path_kernel(
         q: ``(N, dof)`` joint positions, rad or m.
         qd: ``(N, dof)`` joint rates (or ``q'``).
         qdd: ``(N, dof)`` joint accelerations (or ``q''``).
-        F: ``(dof + 1, 3, 4)`` the fixed frames of ``Robot._z_chain``.
+        F: ``(dof + 1, 3, 4)`` ``robot.chain.z_frames``.
         rev: ``(dof,)`` bool, revolute joints.
         off: ``(dof,)`` joint offsets, rad or m.
         v_out: ``(N, 3)`` output linear velocity ``v`` (``p'``).

@@ -754,9 +754,9 @@ class CompiledDynamics:
         self._nb = nb
         self.robot = robot
         n = self.dof = robot.dof
-        C0, C1, C2, rev, off = robot._coeffs
-        self._C = np.ascontiguousarray(np.stack((C0, C1, C2)))
-        self._jp = np.ascontiguousarray(np.stack((rev.astype(float), off), axis=1))
+        ch = robot.chain
+        self._C = np.ascontiguousarray(np.stack((ch.C0, ch.C1, ch.C2)))
+        self._jp = np.ascontiguousarray(np.stack((ch.revolute.astype(float), ch.offsets), axis=1))
         S = np.zeros((n, 6))
         for i, j in enumerate(robot.joints):
             Rp, pp = np.asarray(j.T_post)[:3, :3], np.asarray(j.T_post)[:3, 3]

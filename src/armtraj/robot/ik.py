@@ -216,7 +216,8 @@ def puma_geometry(robot: Robot) -> PumaGeometry | None:
         return None
     if abs(a[1]) < _DH_EXACT_TOL or math.hypot(a[2], d[3]) < _DH_EXACT_TOL:
         return None
-    C0, C1, C2, _, off = robot._coeffs
+    ch = robot.chain
+    C0, C1, C2, off = ch.C0, ch.C1, ch.C2, ch.offsets
     for i, row in enumerate(dh):
         ref = dh_joint(*row)
         R0, R1, R2 = ref.coefficients()

@@ -306,10 +306,8 @@ def _lm_kernel(
 
 
 def _robot_arrays(robot: Robot) -> tuple[FloatArray, ...]:
-    C0, C1, C2, rev, off = robot._coeffs
-    pre = np.ascontiguousarray(np.array([j.T_pre for j in robot.joints]))
-    axes = np.ascontiguousarray(np.array([j.axis for j in robot.joints]))
-    return C0, C1, C2, rev, off, pre, axes, robot.base, robot.tool
+    ch = robot.chain
+    return ch.C0, ch.C1, ch.C2, ch.revolute, ch.offsets, ch.T_pre, ch.axes, ch.base, ch.tool
 
 
 def _run(

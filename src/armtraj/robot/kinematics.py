@@ -43,7 +43,7 @@ def fk_numpy(robot: Robot, q: ArrayLike) -> FloatArray:
     qa = robot.check_q(q)
     lead = qa.shape[:-1]
     flat = qa.reshape(-1, robot.dof)
-    A = robot._joint_transforms(flat)
+    A = robot.chain.joint_transforms(flat)
     T = np.broadcast_to(robot.base, (flat.shape[0], 4, 4))
     for i in range(robot.dof):
         T = T @ A[:, i]
@@ -125,8 +125,9 @@ def fk(robot: Robot, q: ArrayLike) -> FloatArray:
     """Tool pose ``T_base_tool`` for joint positions ``q`` (compiled kernel).
 
     Each joint transform is formed as ``C0 + sin θ C1 + (1 - cos θ) C2`` (``C0 + d C1`` for a
-    prismatic joint) from ``Robot._coeffs`` and chained as affine 3x4 products, one sample at a
-    time in a Numba loop. :func:`fk_numpy` is the reference it is tested against.
+    prismatic joint) from ``robot.chain`` (:class:`~armtraj.robot.chain.KinematicChain`) and
+    chained as affine 3x4 products, one sample at a time in a Numba loop.
+    :func:`fk_numpy` is the reference it is tested against.
 
     Args:
         robot: The robot model.
@@ -141,9 +142,9 @@ def fk(robot: Robot, q: ArrayLike) -> FloatArray:
     qa = robot.check_q(q)
     lead = qa.shape[:-1]
     flat = np.ascontiguousarray(qa.reshape(-1, robot.dof))
-    C0, C1, C2, rev, off = robot._coeffs
+    ch = robot.chain
     out = np.empty((flat.shape[0], 4, 4))
-    _fk_kernel(flat, C0, C1, C2, rev, off, robot.base, robot.tool, out)
+    _fk_kernel(flat, ch.C0, ch.C1, ch.C2, ch.revolute, ch.offsets, ch.base, ch.tool, out)
     return out.reshape(*lead, 4, 4)
 
 
@@ -287,11 +288,11 @@ def _tool_state_flat(
     dof = robot.dof
     fq, fqd, fqdd = (np.ascontiguousarray(x.reshape(-1, dof)) for x in (qa, qda, qdda))
     n_s = fq.shape[0]
-    _, _, _, rev, off = robot._coeffs
+    ch = robot.chain
     T = np.empty((n_s, 4, 4))
     twist = np.empty((n_s, 6))
     accel = np.empty((n_s, 6))
-    tool_state_kernel(fq, fqd, fqdd, robot._z_chain, rev, off, T, twist, accel)
+    tool_state_kernel(fq, fqd, fqdd, ch.z_frames, ch.revolute, ch.offsets, T, twist, accel)
     return lead, T, twist, accel
 
 
@@ -337,9 +338,9 @@ def tool_path_derivatives_flat(
     no validation, broadcasting or copies.
     """
     n_s = q.shape[0]
-    _, _, _, rev, off = robot._coeffs
+    ch = robot.chain
     v, w, a, al = np.empty((4, n_s, 3))  # one block
-    tool_path_kernel(q, dq, ddq, robot._z_chain, rev, off, v, w, a, al)
+    tool_path_kernel(q, dq, ddq, ch.z_frames, ch.revolute, ch.offsets, v, w, a, al)
     return v, a, w, al
 
 

@@ -30,6 +30,7 @@ import numpy as np
 
 from armtraj._typing import ArrayLike, FloatArray, frozen
 from armtraj.errors import ArmtrajError
+from armtraj.robot.chain import KinematicChain
 
 if TYPE_CHECKING:  # pragma: no cover
     pass
@@ -385,49 +386,12 @@ class Robot:
         return len(self.joints)
 
     @cached_property
-    def _coeffs(self) -> tuple[FloatArray, FloatArray, FloatArray, np.ndarray, FloatArray]:
-        C = np.array([j.coefficients() for j in self.joints])  # (dof, 3, 4, 4)
-        C0, C1, C2 = (np.ascontiguousarray(C[:, k]) for k in range(3))
-        revolute = np.array([j.kind is JointKind.REVOLUTE for j in self.joints])
-        offsets = np.array([j.offset for j in self.joints])
-        for arr in (C0, C1, C2, revolute, offsets):
-            arr.setflags(write=False)
-        return C0, C1, C2, revolute, offsets
+    def chain(self) -> KinematicChain:
+        """The chain as read-only arrays (joint coefficients, axes, base, tool).
 
-    @cached_property
-    def _z_chain(self) -> FloatArray:
-        """The chain as fixed frames between motions about (or along) local z, ``(dof + 1, 3, 4)``.
-
-        With ``M_i`` a rotation taking ``z`` to ``axis_i``, ``Motion(axis_i, θ) = M_i Motion(z, θ)
-        M_iᵀ``, so ``T_base_tool(q) = F_0 Z(θ_1) F_1 Z(θ_2) ... Z(θ_n) F_n`` with
-        ``F_0 = base T_pre_1 M_1``, ``F_i = M_iᵀ T_post_i T_pre_{i+1} M_{i+1}`` and
-        ``F_n = M_nᵀ T_post_n tool`` (``Z`` a rotation about or translation along z). In the
-        running product ``F_0 Z ... F_{i-1}``, the z column is joint ``i``'s axis and the origin
-        a point on it, in the base-reference frame; each motion only mixes two columns (or
-        shifts the origin), which is what the compiled tool kernels exploit. Top 3x4 blocks.
+        See :class:`~armtraj.robot.chain.KinematicChain`.
         """
-        def align(a: FloatArray) -> FloatArray:
-            # a right-handed frame whose z is the unit axis a (the identity for z itself, so
-            # that DH chains keep their sparse frames)
-            if a[0] == 0.0 and a[1] == 0.0 and a[2] == 1.0:
-                return np.eye(4)
-            t = np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-            x = np.cross(t, a)
-            x /= np.linalg.norm(x)
-            M = np.eye(4)
-            M[:3, 0], M[:3, 1], M[:3, 2] = x, np.cross(a, x), a
-            return M
-
-        Ms = [align(np.asarray(j.axis, dtype=float)) for j in self.joints]
-        F = np.empty((self.dof + 1, 4, 4))
-        left = np.asarray(self.base, dtype=float)
-        for i, j in enumerate(self.joints):
-            F[i] = left @ np.asarray(j.T_pre) @ Ms[i]
-            left = Ms[i].T @ np.asarray(j.T_post)
-        F[self.dof] = left @ np.asarray(self.tool)
-        out = np.ascontiguousarray(F[:, :3, :])
-        out.setflags(write=False)
-        return out
+        return KinematicChain.from_joints(self.joints, self.base, self.tool)
 
     @cached_property
     def _ik_solver(self) -> Any:
@@ -467,7 +431,7 @@ class Robot:
     @cached_property
     def is_revolute(self) -> np.ndarray:
         """Boolean mask of revolute joints, (dof,)."""
-        return self._coeffs[3]
+        return self.chain.revolute
 
     def replace(self, **changes: Any) -> Robot:
         """Return a copy with some fields changed (the original is untouched)."""
@@ -504,14 +468,6 @@ class Robot:
         return np.all((arr >= self.q_lower - tol) & (arr <= self.q_upper + tol), axis=-1)
 
     # ------------------------------------------------------------------ kinematics
-    def _joint_transforms(self, q: FloatArray) -> FloatArray:
-        """Each joint's transform ``T_{i-1,i}``, ``(N, dof, 4, 4)`` for ``q`` of shape (N, dof)."""
-        C0, C1, C2, rev, off = self._coeffs
-        th = q + off
-        s = np.where(rev, np.sin(th), th)
-        c = np.where(rev, 1.0 - np.cos(th), 0.0)
-        return C0 + s[..., None, None] * C1 + c[..., None, None] * C2
-
     def fk_all(self, q: ArrayLike) -> FloatArray:
         """Frames of every link in the base-reference frame.
 
@@ -525,7 +481,7 @@ class Robot:
         qa = self.check_q(q)
         lead = qa.shape[:-1]
         flat = qa.reshape(-1, self.dof)
-        A = self._joint_transforms(flat)
+        A = self.chain.joint_transforms(flat)
         out = np.empty((flat.shape[0], self.dof + 2, 4, 4))
         T = np.broadcast_to(self.base, (flat.shape[0], 4, 4))
         out[:, 0] = T
@@ -561,11 +517,10 @@ class Robot:
         frames = self.fk_all(q)
         lead = frames.shape[:-3]
         frames = frames.reshape(-1, self.dof + 2, 4, 4)
-        C0, _, _, rev, _ = self._coeffs
+        chain = self.chain
+        rev, pres, axes = chain.revolute, chain.T_pre, chain.axes
         # Frame in which joint i moves: frame_{i-1} @ T_pre_i; its axis and origin do not change
         # with q_i.
-        pres = np.array([j.T_pre for j in self.joints])  # (dof, 4, 4)
-        axes = np.array([j.axis for j in self.joints])  # (dof, 3)
         Jf = np.einsum("nkab,kbc->nkac", frames[:, :-2], pres)  # (N, dof, 4, 4)
         z = np.einsum("nkab,kb->nka", Jf[..., :3, :3], axes)  # (N, dof, 3)
         p = Jf[..., :3, 3]
