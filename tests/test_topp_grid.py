@@ -71,22 +71,30 @@ def test_point_layout_positions_and_indices() -> None:
     assert not idx.flags.writeable
 
 
-def test_limits_memo_is_per_object_and_checks_the_robot_each_time() -> None:
+def test_constraint_set_is_held_by_the_caller_and_checks_the_robot_each_time() -> None:
     import armtraj
     from armtraj.errors import ArmtrajError
     from armtraj.limits import Limits
+    from armtraj.path.joint import JointLine
+    from armtraj.timing.constraint_set import ConstraintSet
 
     puma = armtraj.load_robot("puma560")
     lim = Limits(dof=6, joint_velocity=np.ones(6), tool_speed=0.5)
-    a = topp._static_of(puma, lim)
-    assert topp._static_of(puma, lim) is a  # built once per Limits object
-    assert topp._static_of(puma, lim.replace(tool_speed=0.4)) is not a  # a new object
+    cset = ConstraintSet.build(puma, lim)
+    assert cset.names[0] == "joint_velocity[1]" and cset.names[-1] == "tool_speed"
+    assert cset.needs == ("tool",) and cset.check is not None
+    path = JointLine(np.zeros(6), np.full(6, 0.3))
+    a = topp.solve_time_optimal(puma, path, lim, constraints=cset, grid_points=40)
+    b = topp.solve_time_optimal(puma, path, lim, grid_points=40)
+    np.testing.assert_array_equal(a.x, b.x)  # the same solve, the set built once
+    with pytest.raises(ArmtrajError, match="another Limits"):
+        topp.solve_time_optimal(puma, path, lim.replace(tool_speed=0.4), constraints=cset)
     with pytest.raises(ArmtrajError, match="need a robot model"):
-        topp._static_of(None, lim)  # the robot checks run on every call
+        topp.solve_time_optimal(None, path, lim, constraints=cset)  # checked on every call
     other = Limits(dof=5, joint_velocity=np.ones(5))
-    topp._static_of(None, other)
+    five = ConstraintSet.build(None, other)
     with pytest.raises(ArmtrajError, match="dof"):
-        topp._static_of(puma, other)
+        five.require(puma)
 
 
 def test_a_path_with_non_finite_values_is_a_clear_error() -> None:

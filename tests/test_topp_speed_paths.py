@@ -81,6 +81,7 @@ def _line_problem():
 def test_compiled_dense_check_equals_reference(seed: int) -> None:
     """The fused compiled dense check against the NumPy ratios + between_bound path."""
     from armtraj.timing import topp
+    from armtraj.timing.constraint_set import CompiledCheck
 
     robot, path, lim = _line_problem()
     rng = np.random.default_rng(seed)
@@ -96,18 +97,18 @@ def test_compiled_dense_check_equals_reference(seed: int) -> None:
         got = topp._dense_check(setup, pb, x, u, only=sel)
         setup.check = None
         ref = topp._dense_check(setup, pb, x, u, only=sel)
-        setup.check = topp._simple_check(setup.constraints)
+        setup.check = CompiledCheck.of(tuple(setup.constraints))
         for g, r in zip(got, ref, strict=True):
             np.testing.assert_allclose(g, r, rtol=1e-13, atol=1e-15)
 
 
 def test_torque_limits_use_the_reference_check() -> None:
     from armtraj.limits import Limits
-    from armtraj.timing import topp
+    from armtraj.timing.constraint_set import ConstraintSet
 
     robot, _, _ = _line_problem()
     lim = Limits(dof=6, joint_velocity=np.ones(6), joint_torque=np.full(6, 100.0))
-    assert topp._simple_check(topp.build_constraints(robot, lim)) is None
+    assert ConstraintSet.build(robot, lim).check is None
 
 
 @pytest.mark.parametrize("seed", range(4))

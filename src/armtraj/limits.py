@@ -10,30 +10,20 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from armtraj._typing import ArrayLike, FloatArray, frozen
 from armtraj.errors import ArmtrajError
+from armtraj.limit_registry import LIMITS, LimitKind, LimitSpec, limit_spec, unit_of
 
 if TYPE_CHECKING:  # pragma: no cover
     from armtraj.robot.model import Robot
 
 __all__ = ["Limits", "WHERE_TO_SET_LIMITS", "unlimited_message"]
 
-_JOINT = ("joint_velocity", "joint_acceleration", "joint_torque")
-_SCALAR = ("tool_speed", "tool_acceleration", "tool_angular_speed", "tool_angular_acceleration")
-_UNITS = {
-    "joint_velocity": "rad/s",
-    "joint_acceleration": "rad/s^2",
-    "joint_torque": "N*m",
-    "tool_speed": "m/s",
-    "tool_acceleration": "m/s^2",
-    "tool_angular_speed": "rad/s",
-    "tool_angular_acceleration": "rad/s^2",
-}
+_JOINT = tuple(spec.name for spec in LIMITS if spec.kind is LimitKind.JOINT)
 
 
 #: Where a user gives the limits a motion lacks, for the messages of
@@ -106,41 +96,49 @@ class Limits:
         n = int(self.dof)
         if n < 1:
             raise ArmtrajError(f"limits: dof must be >= 1, got {self.dof}", field="dof")
-        for name in _JOINT:
-            hi = self._vec(name, getattr(self, name), n, math.inf)
-            if np.any(hi <= 0):
-                j = int(np.argmax(hi <= 0))
-                raise ArmtrajError(
-                    f"limits.{name} (joint {j + 1}) must be > 0 {_UNITS[name]} (or unset), "
-                    f"got {hi[j]}",
-                    field=name,
-                    joint=j + 1,
-                    value=float(hi[j]),
-                )
-            lo_in = getattr(self, name + "_min")
-            lo = -hi if lo_in is None else self._vec(name + "_min", lo_in, n, -math.inf)
-            if np.any(lo >= 0):
-                j = int(np.argmax(lo >= 0))
-                raise ArmtrajError(
-                    f"limits.{name}_min (joint {j + 1}) must be < 0 {_UNITS[name]} (or unset), "
-                    f"got {lo[j]}",
-                    field=name + "_min",
-                    joint=j + 1,
-                    value=float(lo[j]),
-                )
-            object.__setattr__(self, name, frozen(hi))
-            object.__setattr__(self, name + "_min", frozen(lo))
-        for name in _SCALAR:
-            v = getattr(self, name)
-            if v is None:
-                v = math.inf
-            if isinstance(v, bool) or not isinstance(v, int | float) or math.isnan(v) or v <= 0:
-                raise ArmtrajError(
-                    f"limits.{name} must be a number > 0 {_UNITS[name]} (or unset), got {v!r}",
-                    field=name,
-                    value=v,
-                )
-            object.__setattr__(self, name, float(v))
+        for spec in LIMITS:
+            if spec.kind is LimitKind.JOINT:
+                self._init_joint(spec, n)
+            else:
+                self._init_norm(spec)
+
+    def _init_joint(self, spec: LimitSpec, n: int) -> None:
+        name = spec.name
+        hi = self._vec(name, getattr(self, name), n, math.inf)
+        if np.any(hi <= 0):
+            j = int(np.argmax(hi <= 0))
+            raise ArmtrajError(
+                f"limits.{name} (joint {j + 1}) must be > 0 {spec.unit} (or unset), got {hi[j]}",
+                field=name,
+                joint=j + 1,
+                value=float(hi[j]),
+            )
+        lo_in = getattr(self, name + "_min")
+        lo = -hi if lo_in is None else self._vec(name + "_min", lo_in, n, -math.inf)
+        if np.any(lo >= 0):
+            j = int(np.argmax(lo >= 0))
+            raise ArmtrajError(
+                f"limits.{name}_min (joint {j + 1}) must be < 0 {spec.unit} (or unset), "
+                f"got {lo[j]}",
+                field=name + "_min",
+                joint=j + 1,
+                value=float(lo[j]),
+            )
+        object.__setattr__(self, name, frozen(hi))
+        object.__setattr__(self, name + "_min", frozen(lo))
+
+    def _init_norm(self, spec: LimitSpec) -> None:
+        name = spec.name
+        v = getattr(self, name)
+        if v is None:
+            v = math.inf
+        if isinstance(v, bool) or not isinstance(v, int | float) or math.isnan(v) or v <= 0:
+            raise ArmtrajError(
+                f"limits.{name} must be a number > 0 {spec.unit} (or unset), got {v!r}",
+                field=name,
+                value=v,
+            )
+        object.__setattr__(self, name, float(v))
 
     @staticmethod
     def _vec(name: str, v: ArrayLike | None, n: int, default: float) -> FloatArray:
@@ -165,11 +163,8 @@ class Limits:
             robot: Source of the default joint limits.
             **overrides: Any field of :class:`Limits`; a given field replaces the robot's.
         """
-        base: dict[str, Any] = {
-            "joint_velocity": robot.velocity_limit,
-            "joint_acceleration": robot.acceleration_limit,
-            "joint_torque": robot.torque_limit,
-        }
+        base: dict[str, Any] = {spec.name: getattr(robot, spec.robot_attr) for spec in LIMITS
+                                if spec.robot_attr is not None}
         base.update({k: v for k, v in overrides.items() if v is not None})
         return cls(dof=robot.dof, **base)
 
@@ -178,36 +173,37 @@ class Limits:
         return dataclasses.replace(self, **changes)
 
     def scaled(self, factor: float) -> Limits:
-        """All velocity-type limits scaled by ``factor`` and acceleration-type by ``factor²``.
+        """Every limit scaled as a uniform slow-down or speed-up in time would scale it.
 
-        Torque limits are left unchanged. Used to shrink a profile uniformly in time.
+        A quantity of time-derivative order ``k`` (``LimitSpec.order``: velocities 1,
+        accelerations 2) is multiplied by ``factor ** k``; torque limits (order 0) are left
+        unchanged. Used to shrink a profile uniformly in time.
+
+        Args:
+            factor: The speed factor, finite and > 0.
+
+        Raises:
+            ArmtrajError: The factor is not finite and > 0.
         """
-        f, f2 = float(factor), float(factor) ** 2
+        f = float(factor)
         if not (math.isfinite(f) and f > 0):
             raise ArmtrajError(f"limits: scale factor must be finite and > 0, got {factor}")
-        v_hi, v_lo = self.bounds("joint_velocity")
-        a_hi, a_lo = self.bounds("joint_acceleration")
-        return dataclasses.replace(
-            self,
-            joint_velocity=v_hi * f,
-            joint_velocity_min=v_lo * f,
-            joint_acceleration=a_hi * f2,
-            joint_acceleration_min=a_lo * f2,
-            tool_speed=self.tool_speed * f,
-            tool_acceleration=self.tool_acceleration * f2,
-            tool_angular_speed=self.tool_angular_speed * f,
-            tool_angular_acceleration=self.tool_angular_acceleration * f2,
-        )
+        return self._times({spec.name: f**spec.order for spec in LIMITS if spec.order})
 
-    @cached_property
-    def _derived(self) -> dict[str, Any]:
-        """Data other layers derive from these limits alone, kept with them (private).
+    def scaled_all(self, factor: float) -> Limits:
+        """Every bound (joint, tool and torque alike) multiplied by ``factor`` (> 0).
 
-        The limits are immutable (read-only array copies), so what is derived from them stays
-        valid for the object's life; the time-optimal solver keeps its constraint set here
-        (``armtraj.timing.topp._static_of``). Not a field: equality and ``replace`` ignore it.
+        The infeasibility report's probe of the smallest factor on every limit.
         """
-        return {}
+        return self._times({spec.name: float(factor) for spec in LIMITS})
+
+    def _times(self, factors: dict[str, float]) -> Limits:
+        """A copy with the named limits (both bounds of joint limits) multiplied."""
+        changes: dict[str, Any] = {}
+        for name, k in factors.items():
+            for fld in limit_spec(name).fields:
+                changes[fld] = getattr(self, fld) * k
+        return dataclasses.replace(self, **changes)
 
     def unlimited_joints(self, kind: str = "any") -> tuple[int, ...]:
         """1-based joints without a finite limit of a kind.
@@ -229,8 +225,7 @@ class Limits:
     @property
     def has_torque(self) -> bool:
         """Whether any torque bound is set."""
-        hi, lo = self.bounds("joint_torque")
-        return bool(np.any(np.isfinite(hi)) or np.any(np.isfinite(lo)))
+        return self.is_set("joint_torque")
 
     def bounds(self, name: str) -> tuple[FloatArray, FloatArray]:
         """The ``(upper, lower)`` arrays of a joint limit, each (dof,).
@@ -247,5 +242,13 @@ class Limits:
 
     @staticmethod
     def unit(name: str) -> str:
-        """The SI unit of a limit field (``'rad/s'``, ``'m/s^2'``, ...)."""
-        return _UNITS[name.removesuffix("_min")]
+        """The SI unit of a limit field (``'rad/s'``, ``'m/s^2'``, ...; the registry's)."""
+        return unit_of(name)
+
+    def is_set(self, name: str) -> bool:
+        """Whether a limit has a finite bound (on either side, for a joint limit).
+
+        Args:
+            name: A limit of the registry (:data:`armtraj.limit_registry.LIMITS`).
+        """
+        return any(bool(np.any(np.isfinite(getattr(self, f)))) for f in limit_spec(name).fields)

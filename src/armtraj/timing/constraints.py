@@ -43,6 +43,7 @@ import numpy as np
 
 from armtraj._typing import FloatArray
 from armtraj.errors import ArmtrajError
+from armtraj.limit_registry import LIMITS, LimitSpec
 from armtraj.limits import Limits
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -248,6 +249,47 @@ class StageConstraint(ABC):
     """
 
     names: tuple[str, ...]
+    #: The robot-derived terms of :class:`PathSamples` its rows and ratios read (``"tool"``;
+    #: ``"torque"``, ``"coulomb"``, ``"crossing"``); any makes the constraint need a robot.
+    needs: tuple[str, ...] = ()
+    #: Whether its rows read ``RowContext.x_bound`` and ``x_lin`` (the speed bound of the
+    #: velocity-type rows before it, and the viscous linearisation point): the torque rows.
+    uses_speed_bound: bool = False
+    #: Whether the grid must hold the points where a joint with Coulomb friction reverses.
+    friction_reversals: bool = False
+
+    @classmethod
+    def from_limits(cls, spec: LimitSpec, limits: Limits) -> StageConstraint | None:
+        """The constraint of the registry entry ``spec`` under ``limits``, ``None`` if unset.
+
+        The default reads the entry's fields: ``cls(hi, lo)`` for a joint limit (``(dof,)``
+        arrays), ``cls(value)`` for a norm limit. Override for other arguments.
+
+        Args:
+            spec: The registry entry (:data:`armtraj.limit_registry.LIMITS`).
+            limits: The limits.
+        """
+        if not limits.is_set(spec.name):
+            return None
+        values = [getattr(limits, f) for f in spec.fields]
+        return cls(*values)  # type: ignore[call-arg]
+
+    def has_viscous(self, ps: PathSamples, ng: int) -> bool:
+        """Whether its rows at the first ``ng`` points of ``ps`` carry a viscous term (``√x``)."""
+        return False
+
+    def ratio_at_rest(self, ps: PathSamples, u: FloatArray) -> FloatArray | None:
+        """Quantity over bound at ṡ = 0 where that differs from :meth:`ratio` (else ``None``)."""
+        return None
+
+    def check_kernel(self) -> tuple[Any, ...] | None:
+        """Its description for the compiled dense check, or ``None`` (checked in NumPy).
+
+        ``("joint_velocity" | "joint_acceleration", joints, hi, lo)`` or ``("tool", kind,
+        limit)`` (kind 0 speed, 1 angular speed, 2 acceleration, 3 angular acceleration):
+        the quantities :func:`armtraj.timing._topp_kernels.dense_check_simple` evaluates.
+        """
+        return None
 
     @abstractmethod
     def rows(self, ps: PathSamples, ctx: RowContext) -> StageRows:
@@ -297,6 +339,13 @@ class _JointLimit(StageConstraint):
     def joint_of(self, k: int) -> int | None:
         """The joint (1-based) of quantity ``k``."""
         return int(self.joints[k]) + 1
+
+    def check_kernel(self) -> tuple[Any, ...] | None:
+        """``(kind, joints, hi, lo)`` for the compiled dense check (velocity, acceleration)."""
+        if self.kind not in ("joint_velocity", "joint_acceleration"):
+            return None
+        return (self.kind, np.asarray(self.joints, np.int64), np.asarray(self.hi, float),
+                np.asarray(self.lo, float))
 
 
 class JointVelocityConstraint(_JointLimit):
@@ -418,6 +467,13 @@ class JointTorqueConstraint(_JointLimit):
     """
 
     kind = "joint_torque"
+    needs = ("torque", "coulomb", "crossing")
+    uses_speed_bound = True
+    friction_reversals = True
+
+    def has_viscous(self, ps: PathSamples, ng: int) -> bool:
+        """Whether a joint of it has viscous friction at the first ``ng`` points."""
+        return bool(np.any(ps.torque[3][:ng][:, self.joints] != 0.0))
 
     def rows(self, ps: PathSamples, ctx: RowContext) -> StageRows:
         """Rows of both torque bounds per joint, viscous term linearised."""
@@ -471,7 +527,7 @@ class JointTorqueConstraint(_JointLimit):
         """``τ / bound`` per joint, moving model (Coulomb friction by the sign of q')."""
         return self._ratio(ps, x, u, None)
 
-    def ratio_at_rest(self, ps: PathSamples, u: FloatArray) -> FloatArray:
+    def ratio_at_rest(self, ps: PathSamples, u: FloatArray) -> FloatArray | None:
         """``τ / bound`` per joint at ṡ = 0 (no friction)."""
         return self._ratio(ps, np.zeros_like(u), u, ps.coulomb[0])
 
@@ -499,6 +555,20 @@ class ToolSpeedConstraint(StageConstraint):
         limit: The bound, m/s (rad/s when ``angular``).
         angular: Limit the angular velocity ω instead of the tool-point velocity.
     """
+
+    needs = ("tool",)
+
+    @classmethod
+    def from_limits(cls, spec: LimitSpec, limits: Limits) -> StageConstraint | None:
+        """The constraint of ``spec`` (its angular form for ``tool_angular_*``), or ``None``."""
+        v = float(getattr(limits, spec.name))
+        if not math.isfinite(v):
+            return None
+        return cls(v, angular=spec.name.startswith("tool_angular"))
+
+    def check_kernel(self) -> tuple[Any, ...] | None:
+        """``("tool", kind, limit)`` for the compiled dense check."""
+        return ("tool", 0 + int(self.angular), self.limit)
 
     def __init__(self, limit: float, *, angular: bool = False) -> None:
         self.limit = float(limit)
@@ -549,6 +619,20 @@ class ToolAccelerationConstraint(StageConstraint):
         angular: Limit the angular acceleration instead of the tool-point acceleration.
     """
 
+    needs = ("tool",)
+
+    @classmethod
+    def from_limits(cls, spec: LimitSpec, limits: Limits) -> StageConstraint | None:
+        """The constraint of ``spec`` (its angular form for ``tool_angular_*``), or ``None``."""
+        v = float(getattr(limits, spec.name))
+        if not math.isfinite(v):
+            return None
+        return cls(v, angular=spec.name.startswith("tool_angular"))
+
+    def check_kernel(self) -> tuple[Any, ...] | None:
+        """``("tool", kind, limit)`` for the compiled dense check."""
+        return ("tool", 2 + int(self.angular), self.limit)
+
     def __init__(self, limit: float, *, angular: bool = False) -> None:
         self.limit = float(limit)
         self.angular = angular
@@ -576,38 +660,28 @@ class ToolAccelerationConstraint(StageConstraint):
         return (np.linalg.norm(acc, axis=1) / self.limit)[:, None]
 
 
-def build_constraints(robot: Robot | None, limits: Limits) -> list[StageConstraint]:
-    """The stage constraints of every set limit (unset limits drop out).
+def build_constraints(robot: Robot | None, limits: Limits,
+                      registry: tuple[LimitSpec, ...] = LIMITS) -> list[StageConstraint]:
+    """The stage constraints of every set limit (unset limits drop out), in registry order.
 
     Args:
         robot: The robot model; required when a tool or torque limit is set.
         limits: The limits.
+        registry: The limit declarations to build from (default the library's).
 
     Returns:
-        Velocity-type constraints first (their bound feeds the torque rows' chord).
+        One constraint per set limit; velocity-type ones come first in the registry (their
+        bound feeds the torque rows' chord).
 
     Raises:
-        ArmtrajError: A tool or torque limit is set without a robot.
+        ArmtrajError: A tool or torque limit is set without a robot, or the dofs differ.
     """
     out: list[StageConstraint] = []
-    L: Any = limits
-    if np.any(np.isfinite(L.joint_velocity)) or np.any(np.isfinite(L.joint_velocity_min)):
-        out.append(JointVelocityConstraint(L.joint_velocity, L.joint_velocity_min))
-    if math.isfinite(L.tool_speed):
-        out.append(ToolSpeedConstraint(L.tool_speed))
-    if math.isfinite(L.tool_angular_speed):
-        out.append(ToolSpeedConstraint(L.tool_angular_speed, angular=True))
-    if np.any(np.isfinite(L.joint_acceleration)) or np.any(np.isfinite(L.joint_acceleration_min)):
-        out.append(JointAccelerationConstraint(L.joint_acceleration, L.joint_acceleration_min))
-    if math.isfinite(L.tool_acceleration):
-        out.append(ToolAccelerationConstraint(L.tool_acceleration))
-    if math.isfinite(L.tool_angular_acceleration):
-        out.append(ToolAccelerationConstraint(L.tool_angular_acceleration, angular=True))
-    if limits.has_torque:
-        out.append(JointTorqueConstraint(L.joint_torque, L.joint_torque_min))
-    needs_robot = [c.names[0] for c in out
-                   if isinstance(c, ToolSpeedConstraint | ToolAccelerationConstraint
-                                 | JointTorqueConstraint)]
+    for spec in registry:
+        c = spec.constraint_class().from_limits(spec, limits)
+        if c is not None:
+            out.append(c)
+    needs_robot = [c.names[0] for c in out if c.needs]
     if needs_robot and robot is None:
         raise ArmtrajError(
             f"time-optimal: limits {', '.join(needs_robot)} need a robot model (robot=None)",

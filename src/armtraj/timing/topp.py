@@ -43,18 +43,8 @@ from armtraj.errors import ArmtrajError, InfeasibleError, UnlimitedMotionError
 from armtraj.limits import Limits, unlimited_message
 from armtraj.timing import _topp_kernels as K
 from armtraj.timing.base import ScalingSample, TimeScaling
-from armtraj.timing.constraints import (
-    JointAccelerationConstraint,
-    JointTorqueConstraint,
-    JointVelocityConstraint,
-    PathSamples,
-    RowContext,
-    StageConstraint,
-    StageRows,
-    ToolAccelerationConstraint,
-    ToolSpeedConstraint,
-    build_constraints,
-)
+from armtraj.timing.constraint_set import CompiledCheck, ConstraintSet
+from armtraj.timing.constraints import PathSamples, RowContext, StageConstraint, StageRows
 from armtraj.tolerances import TOPP_LIMIT_MARGIN, TOPP_SPEED_CAP, ZERO_MOTION_TOL
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -235,57 +225,23 @@ def _point_layout(grid: FloatArray, c: int) -> tuple[FloatArray, np.ndarray, Flo
     return pts, idx, tau
 
 
-@dataclass(frozen=True)
-class _Static:
-    """What a request's limits alone fix: constraints, quantity names, offsets, needs, check."""
-
-    constraints: tuple[StageConstraint, ...]
-    names: tuple[str, ...]
-    offsets: np.ndarray
-    needs: tuple[str, ...]
-    check: _SimpleCheck | None
-
-
-def _static_of(robot: Robot | None, limits: Limits) -> _Static:
-    """:class:`_Static` of ``limits``: what the limits alone fix for one solve.
-
-    Kept in the :class:`Limits` object's store of derived data (``Limits._derived``; the
-    limits are immutable), so that planning many paths under the same limits builds it once;
-    there is no module-level cache (the library keeps no global state). The checks that
-    involve the robot run on every call.
-    """
-    if robot is not None and robot.dof != limits.dof:
-        build_constraints(robot, limits)  # raises the dof mismatch
-    key = "topp_static" if robot is not None else "topp_static_no_robot"
-    memo = limits._derived.get(key)
-    if isinstance(memo, _Static):
-        return memo
-    cons = build_constraints(robot, limits)
-    needs: tuple[str, ...] = ()
-    if any(isinstance(c, ToolSpeedConstraint | ToolAccelerationConstraint) for c in cons):
-        needs += ("tool",)
-    if any(isinstance(c, JointTorqueConstraint) for c in cons):
-        needs += ("torque", "coulomb", "crossing")
-    offsets = np.cumsum([0] + [len(c.names) for c in cons])
-    offsets.setflags(write=False)
-    st = _Static(tuple(cons), tuple(n for c in cons for n in c.names), offsets, needs,
-                 _simple_check(cons))
-    limits._derived[key] = st
-    return st
-
-
 class _Setup:
     """Everything fixed for one solve request: path, robot, constraints, boundary speeds."""
 
     def __init__(self, robot: Robot | None, path: JointPath, limits: Limits,
-                 sd_start: float, sd_end: float, m: int) -> None:
+                 sd_start: float, sd_end: float, m: int,
+                 cset: ConstraintSet | None = None) -> None:
         self.robot = robot
         self.path = path
         self.limits = limits
         self.sd_start = sd_start
         self.sd_end = sd_end
         self.m = m
-        st = _static_of(robot, limits)
+        if cset is None:
+            cset = ConstraintSet.build(robot, limits)
+        else:
+            cset.require(robot)
+        self.cset = st = cset
         self.constraints: list[StageConstraint] = list(st.constraints)
         self.names: list[str] = list(st.names)
         self.offsets = st.offsets
@@ -326,8 +282,7 @@ class _Setup:
         return PathSamples.subset(cache, np.searchsorted(cache.s, pts))
 
     def group_owner(self, g: int) -> tuple[StageConstraint, int]:
-        k = int(np.searchsorted(self.offsets, g, side="right") - 1)
-        return self.constraints[k], g - int(self.offsets[k])
+        return self.cset.owner(g)
 
     def assemble(self, grid: FloatArray, kappa: FloatArray, x_lin_of: Any,
                  ps: PathSamples | None = None, drop_group: int = -1,
@@ -358,10 +313,10 @@ class _Setup:
         ctx = RowContext(np.empty(0), x_bound, at_rest)
         scale = 0.125 * (self.m - 1) ** 2
         for c, off in zip(self.constraints, self.offsets[:-1], strict=False):
-            if isinstance(c, JointTorqueConstraint):
+            if c.uses_speed_bound:
                 xb = np.where(np.isfinite(x_bound), x_bound * (1.0 - TOPP_LIMIT_MARGIN), np.inf)
                 ctx = RowContext(np.asarray(x_lin_of(grid), dtype=float), xb, at_rest, viscous)
-                self.has_viscous = bool(np.any(ps.torque[3][:ng][:, c.joints] != 0.0))
+                self.has_viscous = c.has_viscous(ps, ng)
             if c.velocity_type:
                 lin_gc, xb_g, cr = c.speed_rows(ps, idx, scale, ng)
                 x_bound = np.minimum(x_bound, xb_g)
@@ -515,9 +470,9 @@ def _dense_check(setup: _Setup, pb: _Problem, x: FloatArray, u: FloatArray,
         col = 0
         for cons in setup.constraints:
             w = len(cons.names)
-            if isinstance(cons, JointTorqueConstraint):
-                rr[:, col:col + w] = np.maximum(rr[:, col:col + w],
-                                                cons.ratio_at_rest(sub_r, uf[rest]))
+            at_rest = cons.ratio_at_rest(sub_r, uf[rest])
+            if at_rest is not None:
+                rr[:, col:col + w] = np.maximum(rr[:, col:col + w], at_rest)
             col += w
         r_max_rest = np.full((n, r.shape[1]), -np.inf)
         np.maximum.at(r_max_rest, rest // c, rr)
@@ -537,51 +492,7 @@ def _active(setup: _Setup, r_max: FloatArray, x: FloatArray, rows: np.ndarray) -
     return np.where(top >= 1.0 - 1e-3, best, np.where(capped, _CAPPED, _NONE))
 
 
-@dataclass(frozen=True)
-class _SimpleCheck:
-    """Arguments of :func:`armtraj.timing._topp_kernels.dense_check_simple` fixed per request."""
-
-    jv: np.ndarray
-    jv_hi: FloatArray
-    jv_lo: FloatArray
-    ja: np.ndarray
-    ja_hi: FloatArray
-    ja_lo: FloatArray
-    tool_kind: np.ndarray
-    tool_lim: FloatArray
-    offsets: np.ndarray
-    G: int
-
-
-def _simple_check(constraints: list[StageConstraint]) -> _SimpleCheck | None:
-    """The compiled dense check's description of ``constraints``, or ``None`` (torque)."""
-    empty_i, empty_f = np.zeros(0, np.int64), np.zeros(0)
-    jv = ja = (empty_i, empty_f, empty_f)
-    kinds, lims, offs = [], [], []
-    off = {"jv": 0, "ja": 0}
-    col = 0
-    for c in constraints:
-        if isinstance(c, JointVelocityConstraint | JointAccelerationConstraint):
-            key = "jv" if isinstance(c, JointVelocityConstraint) else "ja"
-            off[key] = col
-            arrs = (np.asarray(c.joints, np.int64), np.asarray(c.hi, float),
-                    np.asarray(c.lo, float))
-            if key == "jv":
-                jv = arrs
-            else:
-                ja = arrs
-        elif isinstance(c, ToolSpeedConstraint | ToolAccelerationConstraint):
-            kinds.append((0 if isinstance(c, ToolSpeedConstraint) else 2) + int(c.angular))
-            lims.append(c.limit)
-            offs.append(col)
-        else:
-            return None
-        col += len(c.names)
-    return _SimpleCheck(*jv, *ja, np.asarray(kinds, np.int64), np.asarray(lims, float),
-                        np.asarray([off["jv"], off["ja"], *offs], np.int64), col)
-
-
-def _dense_check_compiled(chk: _SimpleCheck, pb: _Problem, x: FloatArray, u: FloatArray,
+def _dense_check_compiled(chk: CompiledCheck, pb: _Problem, x: FloatArray, u: FloatArray,
                           rows: np.ndarray, grid_ends: bool
                           ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """``(worst, r_max, where, ends)`` of the checked ``rows`` by the compiled kernel."""
@@ -611,6 +522,7 @@ def solve_time_optimal(
     sub_samples: int = 5,
     max_iterations: int = 40,
     backend: Backend = Backend.NUMBA,
+    constraints: ConstraintSet | None = None,
 ) -> TimeOptimalResult:
     """The shortest time scaling of ``path`` under every set limit (reachability analysis).
 
@@ -627,6 +539,9 @@ def solve_time_optimal(
             result is checked; the constraints are imposed at both ends of every interval.
         max_iterations: Largest number of solve/check rounds.
         backend: The compiled kernel or the plain-Python reference.
+        constraints: The constraint set of ``limits``
+            (:meth:`~armtraj.timing.constraint_set.ConstraintSet.build` of this very object),
+            held by a caller that plans many paths under the same limits; default: built here.
 
     Returns:
         A :class:`TimeOptimalResult`.
@@ -661,11 +576,14 @@ def solve_time_optimal(
     if not (path.s_end > 0 and math.isfinite(path.s_end)):
         raise ArmtrajError(f"time-optimal: path.s_end must be finite and > 0, got {path.s_end}",
                            field="path.s_end", value=path.s_end)
-    setup = _Setup(robot, path, limits, sd_start, sd_end, sub_samples)
+    if constraints is not None and constraints.limits is not limits:
+        raise ArmtrajError("time-optimal: constraints were built from another Limits object "
+                           "than limits", field="constraints")
+    setup = _Setup(robot, path, limits, sd_start, sd_end, sub_samples, constraints)
     x0, xn = sd_start**2, sd_end**2
     grid = _initial_grid_cached(path.s_end, int(n0), sd_start == 0.0, sd_end == 0.0,
                                 getattr(path, "s_knots", None))
-    if robot is not None and any(isinstance(c, JointTorqueConstraint) for c in setup.constraints):
+    if robot is not None and setup.cset.friction_reversals:
         grid = _with_reversals(setup, grid)
     kappa = np.ones(grid.size - 1)
     tight_count = np.zeros(grid.size - 1, dtype=np.int64)
@@ -676,7 +594,7 @@ def solve_time_optimal(
             return np.full(s.shape, np.nan)
         return np.interp(s, lin_grid, lin_x)
 
-    if robot is not None and any(isinstance(c, JointTorqueConstraint) for c in setup.constraints) \
+    if robot is not None and "torque" in setup.needs \
             and any(d.damping != 0.0 for d in robot.drives):
         # a first linearisation point of the viscous term: the solution without it
         pb0 = setup.assemble(grid, kappa, x_lin_of, viscous=False)
@@ -998,20 +916,6 @@ def _feasible(setup: _Setup, grid: FloatArray, kappa: FloatArray, backend: Backe
     return st == K.STATUS_OK
 
 
-def _scaled_limits(limits: Limits, k: float) -> Limits:
-    """Every bound multiplied by ``k`` (joint, tool and torque alike)."""
-    L: Any = limits
-    return limits.replace(
-        joint_velocity=L.joint_velocity * k, joint_velocity_min=L.joint_velocity_min * k,
-        joint_acceleration=L.joint_acceleration * k,
-        joint_acceleration_min=L.joint_acceleration_min * k,
-        joint_torque=L.joint_torque * k, joint_torque_min=L.joint_torque_min * k,
-        tool_speed=L.tool_speed * k, tool_acceleration=L.tool_acceleration * k,
-        tool_angular_speed=L.tool_angular_speed * k,
-        tool_angular_acceleration=L.tool_angular_acceleration * k,
-    )
-
-
 def _raise_infeasible(setup: _Setup, pb: _Problem, status: int, stage: int, lo: FloatArray,
                       hi: FloatArray, kappa: FloatArray, backend: Backend) -> None:
     grid = pb.grid
@@ -1078,7 +982,7 @@ _SCALE_MAX = 1e6
 def _limit_scale(setup: _Setup, grid: FloatArray, backend: Backend) -> float | None:
     def ok(k: float) -> bool:
         try:
-            s2 = _Setup(setup.robot, setup.path, _scaled_limits(setup.limits, k),
+            s2 = _Setup(setup.robot, setup.path, setup.limits.scaled_all(k),
                         setup.sd_start, setup.sd_end, setup.m)
         except ArmtrajError:
             return False
@@ -1111,7 +1015,8 @@ def _payload_scale(setup: _Setup, grid: FloatArray, backend: Backend) -> float:
 
     def ok(lam: float) -> bool:
         r2 = robot.with_payload(Payload(mass=pl.mass * lam, com=pl.com, inertia=pl.inertia * lam))
-        s2 = _Setup(r2, setup.path, setup.limits, setup.sd_start, setup.sd_end, setup.m)
+        s2 = _Setup(r2, setup.path, setup.limits, setup.sd_start, setup.sd_end, setup.m,
+                    setup.cset)
         return _feasible(s2, grid, np.ones(grid.size - 1), backend)
 
     if not ok(0.0):
