@@ -1,30 +1,54 @@
-"""The geometric path interface: s -> q(s), q'(s), q''(s)."""
+"""The geometric path interface: s -> q(s), q'(s), q''(s), q'''(s)."""
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import NamedTuple
+from collections.abc import Iterator
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from armtraj._typing import ArrayLike, FloatArray
 from armtraj.errors import ArmtrajError
 
-__all__ = ["JointPath", "PathSample"]
+__all__ = ["DDDQ_NOT_GIVEN", "JointPath", "PathSample"]
+
+#: The default of :attr:`PathSample.dddq` for a path that does not give d³q/ds³ (a user's
+#: subclass written for a second-order solver): replaced by NaN of the shape of ``q`` when the
+#: sample is built, so that a jerk computed from it is NaN and never silently zero. A read-only
+#: empty array, compared by identity.
+DDDQ_NOT_GIVEN: FloatArray = np.empty((0, 0))
+DDDQ_NOT_GIVEN.setflags(write=False)
 
 
-class PathSample(NamedTuple):
+@dataclass(frozen=True, slots=True)
+class PathSample:
     """A joint path evaluated at ``N`` values of s.
+
+    Unpacking gives the three orders a second-order time-optimal solver reads,
+    ``q, dq, ddq = path.evaluate(s)``; the third derivative is read by name, ``.dddq``.
 
     Attributes:
         q: ``(N, dof)`` joint positions, rad or m.
-        dq: ``(N, dof)`` first derivative dq/ds.
+        dq: ``(N, dof)`` first derivative dq/ds (unit of q per unit of s).
         ddq: ``(N, dof)`` second derivative d²q/ds².
+        dddq: ``(N, dof)`` third derivative d³q/ds³ (NaN when the path does not give it; see
+            :data:`DDDQ_NOT_GIVEN`).
     """
 
     q: FloatArray
     dq: FloatArray
     ddq: FloatArray
+    dddq: FloatArray = field(default_factory=lambda: DDDQ_NOT_GIVEN)
+
+    def __post_init__(self) -> None:
+        """Replace a missing third derivative by NaN of the shape of ``q``."""
+        if self.dddq is DDDQ_NOT_GIVEN:
+            object.__setattr__(self, "dddq", np.full(np.shape(self.q), np.nan))
+
+    def __iter__(self) -> Iterator[FloatArray]:
+        """Iterate ``q, dq, ddq`` (not ``dddq``: callers that unpack three orders keep working)."""
+        return iter((self.q, self.dq, self.ddq))
 
 
 class JointPath(ABC):
@@ -40,7 +64,7 @@ class JointPath(ABC):
     s_end: float
 
     def evaluate(self, s: ArrayLike) -> PathSample:
-        """Evaluate the path and its first two derivatives.
+        """Evaluate the path and its first three derivatives.
 
         Args:
             s: ``(N,)`` or scalar path parameters in ``[0, s_end]`` (clipped within 1e-12
@@ -48,6 +72,9 @@ class JointPath(ABC):
 
         Returns:
             A :class:`PathSample` with ``(N, dof)`` arrays (``N = 1`` for a scalar).
+
+        Raises:
+            ArmtrajError: ``s`` is not finite and 1-D, or lies outside ``[0, s_end]``.
         """
         sa = np.atleast_1d(np.asarray(s, dtype=float))
         if sa.ndim != 1 or not np.all(np.isfinite(sa)):

@@ -1,17 +1,17 @@
 """Cartesian tool paths: the straight line (LIN) and the circular arc (CIRC), paper section 3.2.
 
-A Cartesian path is a tool pose ``T_base_tool(s)`` for ``s`` in ``[0, s_end]`` with its first and
-second derivatives with respect to ``s``, vectorised over ``s``:
+A Cartesian path is a tool pose ``T_base_tool(s)`` for ``s`` in ``[0, s_end]`` with its first,
+second and third derivatives with respect to ``s``, vectorised over ``s``:
 
-* position ``p(s)`` (m), ``p'(s) = dp/ds`` and ``p''(s) = d²p/ds²``;
+* position ``p(s)`` (m), ``p'(s) = dp/ds``, ``p''(s) = d²p/ds²`` and ``p'''(s) = d³p/ds³``;
 * orientation ``R(s)``, interpolated by slerp: ``R(s) = R0 Exp(u θ(s))`` with the unit axis
   ``u`` and angle ``Θ`` of ``R0ᵀ R1`` (``Θ`` in ``[0, π]``, the shortest rotation) and
   ``θ(s) = Θ s / s_end`` (the angle grows in proportion to s); its rate per unit s, in the base
-  frame, is ``ω_s = R0 u Θ / s_end`` (constant, so ``ω_s' = 0``).
+  frame, is ``ω_s = R0 u Θ / s_end`` (constant, so ``ω_s' = ω_s'' = 0``).
 
 The parameter ``s`` is the arc length of the tool point in metres, so ``|p'(s)| = 1``. A pure
 reorientation (start and end positions equal) has no arc length; it is parameterised by the
-rotation angle instead: ``s`` in rad, ``s_end = Θ``, ``p' = p'' = 0`` and ``|ω_s| = 1``.
+rotation angle instead: ``s`` in rad, ``s_end = Θ``, ``p' = p'' = p''' = 0`` and ``|ω_s| = 1``.
 """
 
 from __future__ import annotations
@@ -47,6 +47,8 @@ class CartesianSample(NamedTuple):
         omega: ``(N, 3)`` ω_s, the tool's angular rate per unit s in the base frame, rad/m
             (rad/rad for a pure reorientation).
         domega: ``(N, 3)`` dω_s/ds (zero for slerp).
+        dddp: ``(N, 3)`` d³p/ds³, 1/m² (zero on a line, ``-p' / r²`` on an arc of radius r).
+        ddomega: ``(N, 3)`` d²ω_s/ds² (zero for slerp).
     """
 
     T_base_tool: FloatArray
@@ -54,6 +56,8 @@ class CartesianSample(NamedTuple):
     ddp: FloatArray
     omega: FloatArray
     domega: FloatArray
+    dddp: FloatArray
+    ddomega: FloatArray
 
 
 # ---------------------------------------------------------------------------- rotation helpers
@@ -193,8 +197,8 @@ class CartesianPath(ABC):
         return np.clip(sa, 0.0, self.s_end)
 
     @abstractmethod
-    def _position(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """``p, p', p''`` at validated ``s`` (N,), each ``(N, 3)``."""
+    def _position(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """``p, p', p'', p'''`` at validated ``s`` (N,), each ``(N, 3)``."""
 
     def _rotation(self, s: FloatArray) -> FloatArray:
         theta = self.rotation_rate * s
@@ -210,7 +214,7 @@ class CartesianPath(ABC):
             ``(N, 4, 4)`` poses ``T_base_tool(s)``.
         """
         sa = self._check_s(s)
-        p, _, _ = self._position(sa)
+        p = self._position(sa)[0]
         T = np.zeros((sa.size, 4, 4))
         T[:, :3, :3] = self._rotation(sa)
         T[:, :3, 3] = p
@@ -221,7 +225,7 @@ class CartesianPath(ABC):
     pose = evaluate_pose
 
     def evaluate(self, s: ArrayLike) -> CartesianSample:
-        """Poses and their first and second derivatives with respect to s.
+        """Poses and their first, second and third derivatives with respect to s.
 
         Args:
             s: ``(N,)`` or scalar parameters in ``[0, s_end]``.
@@ -230,13 +234,14 @@ class CartesianPath(ABC):
             A :class:`CartesianSample` of ``N`` samples.
         """
         sa = self._check_s(s)
-        p, dp, ddp = self._position(sa)
+        p, dp, ddp, dddp = self._position(sa)
         T = np.zeros((sa.size, 4, 4))
         T[:, :3, :3] = self._rotation(sa)
         T[:, :3, 3] = p
         T[:, 3, 3] = 1.0
         omega = np.broadcast_to(self.omega_s, (sa.size, 3)).copy()
-        return CartesianSample(T, dp, ddp, omega, np.zeros((sa.size, 3)))
+        zero = np.zeros((sa.size, 3))
+        return CartesianSample(T, dp, ddp, omega, zero, dddp, zero.copy())
 
     def position_deviation(self, p: ArrayLike) -> FloatArray:
         """Distance of points from the geometric curve (the line segment or the circle), m.
@@ -307,10 +312,10 @@ class CartesianLine(CartesianPath):
         """``(3,)`` unit direction of the line (zeros for a pure reorientation)."""
         return self._dir.copy()
 
-    def _position(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    def _position(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         n = s.size
         p = self._p0 + s[:, None] * self._dir
-        return p, np.broadcast_to(self._dir, (n, 3)).copy(), np.zeros((n, 3))
+        return p, np.broadcast_to(self._dir, (n, 3)).copy(), np.zeros((n, 3)), np.zeros((n, 3))
 
     def _distance(self, p: FloatArray) -> FloatArray:
         rel = p - self._p0
@@ -523,14 +528,15 @@ class CartesianArc(CartesianPath):
     via_point: FloatArray | None = None
     via_s: float | None = None
 
-    def _position(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    def _position(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         phi = s / self.radius
         c, sn = np.cos(phi)[:, None], np.sin(phi)[:, None]
         radial = c * self._e1 + sn * self._e2
         p = self._c + self.radius * radial
         dp = -sn * self._e1 + c * self._e2
         ddp = -radial / self.radius
-        return p, dp, ddp
+        dddp = -dp / (self.radius * self.radius)
+        return p, dp, ddp, dddp
 
     def _distance(self, p: FloatArray) -> FloatArray:
         rel = p - self._c

@@ -107,9 +107,22 @@ def quintic_hermite(
     return c
 
 
-def _hermite_eval(
+def _hermite_derivatives(
     s_knots: FloatArray, coef: FloatArray, s: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray]:
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """NumPy reference of the compiled evaluation: ``q`` and its first three s-derivatives.
+
+    At a knot the segment starting there is used (the last one at the end), so the third
+    derivative (which jumps at the knots) is right-continuous.
+
+    Args:
+        s_knots: ``(n,)`` increasing knots.
+        coef: ``(n - 1, 6, dof)`` coefficients of :func:`quintic_hermite`.
+        s: ``(N,)`` path parameters.
+
+    Returns:
+        ``q``, ``dq/ds``, ``d²q/ds²``, ``d³q/ds³``, each ``(N, dof)``.
+    """
     i = np.clip(np.searchsorted(s_knots, s, side="right") - 1, 0, coef.shape[0] - 1)
     h = (s_knots[i + 1] - s_knots[i])[:, None]
     u = ((s - s_knots[i]) / (s_knots[i + 1] - s_knots[i]))[:, None]
@@ -117,11 +130,21 @@ def _hermite_eval(
     q = np.zeros((s.size, coef.shape[2]))
     d1 = np.zeros_like(q)
     d2 = np.zeros_like(q)
+    d3 = np.zeros_like(q)
     for k in range(5, -1, -1):  # Horner over the six coefficients
+        d3 = d3 * u + 3.0 * d2
         d2 = d2 * u + 2.0 * d1
         d1 = d1 * u + q
         q = q * u + c[:, k]
-    return q, d1 / h, d2 / (h * h)
+    return q, d1 / h, d2 / (h * h), d3 / (h * h * h)
+
+
+def _hermite_eval(
+    s_knots: FloatArray, coef: FloatArray, s: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``q``, ``dq/ds``, ``d²q/ds²`` (each ``(N, dof)``) of :func:`_hermite_derivatives`."""
+    q, d1, d2, _ = _hermite_derivatives(s_knots, coef, s)
+    return q, d1, d2
 
 
 class CartesianJointPath(JointPath):
@@ -174,11 +197,10 @@ class CartesianJointPath(JointPath):
         self.move = move
 
     def _evaluate(self, s: FloatArray) -> PathSample:
-        # compiled twin of _hermite_eval (the NumPy reference; equal to rounding, tested)
-        from armtraj.path._hermite_nb import hermite_eval
+        # compiled twin of _hermite_derivatives (the NumPy reference; equal to rounding, tested)
+        from armtraj.path._hermite_nb import hermite_derivatives
 
-        q, dq, ddq = hermite_eval(self.s_knots, self._coef, s, self._tab)
-        return PathSample(q, dq, ddq)
+        return PathSample(*hermite_derivatives(self.s_knots, self._coef, s, self._tab))
 
     def __repr__(self) -> str:
         return (

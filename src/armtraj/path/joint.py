@@ -17,16 +17,18 @@ __all__ = ["JointLine", "JointSpline", "SplineEnd"]
 @numba.njit(cache=True)
 def _ppoly_eval3(
     brk: FloatArray, c0: FloatArray, c1: FloatArray, c2: FloatArray, s: FloatArray,
-    q: FloatArray, dq: FloatArray, ddq: FloatArray,
+    q: FloatArray, dq: FloatArray, ddq: FloatArray, dddq: FloatArray,
 ) -> None:  # pragma: no cover - compiled
-    """Value, first and second derivative of a piecewise polynomial, in one pass.
+    """Value and first three derivatives of a piecewise cubic, in one pass.
 
-    The compiled twin of calling SciPy's ``PPoly`` objects of the spline and of its first two
+    The compiled twin of calling SciPy's ``PPoly`` objects of the spline and of its first three
     derivatives (the reference the tests compare against, to the last bit): each point finds
     the interval ``i`` with ``brk[i] <= s < brk[i + 1]`` (the last interval closed on the
     right, outside points extrapolated from the end intervals), and each polynomial is summed
     as SciPy sums it, ``0 + Σ_k c[order - 1 - k, i, j] (s - brk[i])^k`` in increasing ``k``
-    with the powers formed by repeated multiplication (``h``, ``h·h``, ``(h·h)·h``).
+    with the powers formed by repeated multiplication (``h``, ``h·h``, ``(h·h)·h``). The third
+    derivative is the constant ``c2[0, i]`` of the interval, so at an inner knot it is the
+    value of the interval that starts there (right-continuous).
 
     Args:
         brk: ``(n,)`` strictly increasing breakpoints.
@@ -37,6 +39,7 @@ def _ppoly_eval3(
         q: ``(N, dof)`` output ``q(s)``.
         dq: ``(N, dof)`` output ``q'(s)``.
         ddq: ``(N, dof)`` output ``q''(s)``.
+        dddq: ``(N, dof)`` output ``q'''(s)``.
     """
     nb = brk.size
     dof = c0.shape[2]
@@ -66,6 +69,7 @@ def _ppoly_eval3(
             q[n, j] = v + c0[0, i, j] * h3
             dq[n, j] = ((0.0 + c1[2, i, j]) + c1[1, i, j] * h) + c1[0, i, j] * h2
             ddq[n, j] = (0.0 + c2[1, i, j]) + c2[0, i, j] * h
+            dddq[n, j] = 0.0 + c2[0, i, j]
 
 
 class SplineEnd(enum.Enum):
@@ -102,7 +106,8 @@ class JointLine(JointPath):
     def _evaluate(self, s: FloatArray) -> PathSample:
         d = self.q1 - self.q0
         q = self.q0 + s[:, None] * d
-        return PathSample(q, np.broadcast_to(d, q.shape).copy(), np.zeros_like(q))
+        z = np.zeros_like(q)
+        return PathSample(q, np.broadcast_to(d, q.shape).copy(), z, z.copy())
 
 
 class JointSpline(JointPath):
@@ -110,6 +115,10 @@ class JointSpline(JointPath):
 
     With :attr:`SplineEnd.CLAMPED` and ``s_knots = linspace(0, 1, n)`` this is exactly the path
     toppra's ``SplineInterpolator(ss, qs, bc_type="clamped")`` builds.
+
+    The third derivative ``q'''`` is constant on each interval and jumps at the inner knots; at
+    a knot the value of the interval that starts there is given (right-continuous; at ``s_end``
+    the last interval's).
 
     Args:
         s_knots: ``(n,)`` strictly increasing parameters, starting at 0.
@@ -151,6 +160,7 @@ class JointSpline(JointPath):
         self._cs = CubicSpline(s, q, bc_type=bc, axis=0)
         self._d1 = self._cs.derivative(1)
         self._d2 = self._cs.derivative(2)
+        self._d3 = self._cs.derivative(3)
         self._brk = np.ascontiguousarray(self._cs.x, dtype=float)
         self._c0 = np.ascontiguousarray(self._cs.c, dtype=float)  # (4, n - 1, dof)
         self._c1 = np.ascontiguousarray(self._d1.c, dtype=float)  # (3, n - 1, dof)
@@ -163,8 +173,9 @@ class JointSpline(JointPath):
         q = np.empty((sa.size, self.dof))
         dq = np.empty((sa.size, self.dof))
         ddq = np.empty((sa.size, self.dof))
-        _ppoly_eval3(self._brk, self._c0, self._c1, self._c2, sa, q, dq, ddq)
-        return PathSample(q, dq, ddq)
+        dddq = np.empty((sa.size, self.dof))
+        _ppoly_eval3(self._brk, self._c0, self._c1, self._c2, sa, q, dq, ddq, dddq)
+        return PathSample(q, dq, ddq, dddq)
 
     def evaluate_reference(self, s: ArrayLike) -> PathSample:
         """SciPy's evaluation of the same spline (the reference of the compiled one).
@@ -173,7 +184,7 @@ class JointSpline(JointPath):
             s: ``(N,)`` path parameters (not clipped).
 
         Returns:
-            ``q``, ``q'`` and ``q''``, each ``(N, dof)``.
+            ``q``, ``q'``, ``q''`` and ``q'''``, each ``(N, dof)``.
         """
         sa = np.asarray(s, dtype=float)
-        return PathSample(self._cs(sa), self._d1(sa), self._d2(sa))
+        return PathSample(self._cs(sa), self._d1(sa), self._d2(sa), self._d3(sa))

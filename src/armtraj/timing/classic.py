@@ -81,7 +81,7 @@ def _nonnegative(name: str, value: float, unit: str) -> float:
 
 
 class _HoldEnds(TimeScaling):
-    """Outside ``[0, duration]``: the end states held with ``s̈ = 0``.
+    """Outside ``[0, duration]``: the end states held with ``s̈ = s⃛ = 0``.
 
     As :class:`TimeScaling` documents; inside, the law's own values (one-sided at the ends).
     """
@@ -109,11 +109,13 @@ class _Polynomial(_HoldEnds):
         s = np.zeros_like(t)
         sd = np.zeros_like(t)
         sdd = np.zeros_like(t)
+        sddd = np.zeros_like(t)
         for k in range(c.size - 1, -1, -1):  # Horner over the (few) coefficients
+            sddd = sddd * t + 3.0 * sdd
             sdd = sdd * t + 2.0 * sd
             sd = sd * t + s
             s = s * t + c[k]
-        return ScalingSample(s, sd, sdd)
+        return ScalingSample(s, sd, sdd, sddd)
 
     def _set_ends(
         self, name: str, s_end: float, duration: float, sd_start: float, sd_end: float
@@ -337,7 +339,8 @@ class TrapezoidScaling(_HoldEnds):
         sdd = np.where(in_acc, a, np.where(in_dec, -d, 0.0))
         # Exact ends (the cruise formula rounds): s(T) = L, ṡ(T) = 0.
         s = np.minimum(s, L)
-        return ScalingSample(s, sd, sdd)
+        # s̈ is constant in each phase: s⃛ = 0 there (an impulse, not a number, at a switch)
+        return ScalingSample(s, sd, sdd, np.zeros_like(t))
 
 
 def fastest_scaling(

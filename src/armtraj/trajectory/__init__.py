@@ -3,7 +3,13 @@
 from armtraj.trajectory.check import CheckEntry, CheckReport, check
 from armtraj.trajectory.moves import circ_move, lin_move, ptp_move
 from armtraj.trajectory.sequence import TrajectorySequence
-from armtraj.trajectory.trajectory import JointSample, Trajectory, TrajectorySample, time_grid
+from armtraj.trajectory.trajectory import (
+    JointSample,
+    Trajectory,
+    TrajectorySample,
+    TrajectoryState,
+    time_grid,
+)
 
 __all__ = [
     "CheckEntry",
@@ -12,6 +18,7 @@ __all__ = [
     "Trajectory",
     "TrajectorySample",
     "TrajectorySequence",
+    "TrajectoryState",
     "check",
     "circ_move",
     "lin_move",

@@ -9,14 +9,7 @@ import numpy as np
 from armtraj._typing import ArrayLike, FloatArray
 from armtraj.errors import ArmtrajError
 from armtraj.tolerances import JOIN_TOL
-from armtraj.trajectory.trajectory import (
-    JointSample,
-    Trajectory,
-    TrajectorySample,
-    _TimedMotion,
-    _times,
-    _with_tool,
-)
+from armtraj.trajectory.trajectory import JointSample, Trajectory, _TimedMotion, _times
 
 __all__ = ["TrajectorySequence"]
 
@@ -28,13 +21,13 @@ class TrajectorySequence(_TimedMotion):
     earlier durations. At a joining time the later move's state is used.
 
     Args:
-        moves: One or more :class:`~armtraj.trajectory.Trajectory` of the same robot, each
-            starting where the previous one ends (joint positions and velocities within
-            :data:`~armtraj.tolerances.JOIN_TOL`).
+        moves: One or more :class:`~armtraj.trajectory.Trajectory` of the same robot (or all
+            without one, for joint-only work), each starting where the previous one ends
+            (joint positions and velocities within :data:`~armtraj.tolerances.JOIN_TOL`).
 
     Raises:
-        ArmtrajError: No moves, different robots, or a gap between two moves (naming the
-            moves, the joint and the gap).
+        ArmtrajError: No moves, different joint counts, some moves with a robot and some
+            without, or a gap between two moves (naming the moves, the joint and the gap).
     """
 
     def __init__(self, moves: Sequence[Trajectory]) -> None:
@@ -48,10 +41,18 @@ class TrajectorySequence(_TimedMotion):
                     field="moves",
                     move=k,
                 )
-            if m.robot.dof != mv[0].robot.dof:
+            if m.dof != mv[0].dof:
                 raise ArmtrajError(
-                    f"trajectory sequence move {k + 1} has {m.robot.dof} joints, move 1 has "
-                    f"{mv[0].robot.dof}",
+                    f"trajectory sequence move {k + 1} has {m.dof} joints, move 1 has "
+                    f"{mv[0].dof}",
+                    field="moves",
+                    move=k,
+                )
+            if m.has_robot != mv[0].has_robot:
+                raise ArmtrajError(
+                    f"trajectory sequence move {k + 1} {'has' if m.has_robot else 'has no'} "
+                    f"robot but move 1 {'has' if mv[0].has_robot else 'has none'}; give every "
+                    "move the robot, or none",
                     field="moves",
                     move=k,
                 )
@@ -75,7 +76,7 @@ class TrajectorySequence(_TimedMotion):
                         value=float(gap[j]),
                     )
         self._moves = mv
-        self.robot = mv[0].robot
+        self._robot = mv[0]._robot
         d = np.array([m.duration for m in mv])
         self._start = np.concatenate([[0.0], np.cumsum(d)[:-1]])
         self._end = np.cumsum(d)
@@ -100,6 +101,11 @@ class TrajectorySequence(_TimedMotion):
         """Total time, s."""
         return float(self._end[-1])
 
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+        return self._moves[0].dof
+
     def move_index(self, t: ArrayLike) -> np.ndarray:
         """``(N,)`` index of the move playing at each time (clipped to the sequence)."""
         ta = np.clip(_times(t), 0.0, self.duration)
@@ -110,7 +116,7 @@ class TrajectorySequence(_TimedMotion):
         tc = np.clip(ta, 0.0, self.duration)
         idx = self.move_index(tc)
         n, dof = ta.size, self.dof
-        q, qd, qdd = np.empty((n, dof)), np.empty((n, dof)), np.empty((n, dof))
+        q, qd, qdd, qddd = np.empty((4, n, dof))  # one block
         s = np.empty(n)
         # the samples of each move, found once (sorting) rather than one scan per move: the
         # cost stays O(N log N + moves) for long programs
@@ -120,17 +126,11 @@ class TrajectorySequence(_TimedMotion):
             m = self._moves[k]
             sel = order[bounds[k]:bounds[k + 1]]
             sk, js = m._joint(tc[sel] - self._start[k])
-            q[sel], qd[sel], qdd[sel], s[sel] = js.q, js.qd, js.qdd, sk
-        return tc, s, idx, JointSample(q, qd, qdd)
+            q[sel], qd[sel], qdd[sel], qddd[sel], s[sel] = js.q, js.qd, js.qdd, js.qddd, sk
+        return tc, s, idx, JointSample(q, qd, qdd, qddd)
 
-    def joint_sample(self, t: ArrayLike) -> JointSample:
-        """Joint states only, ``(N, dof)`` each; see :meth:`Trajectory.joint_sample`."""
-        return self._joint(_times(t))[3]
-
-    def sample(self, t: ArrayLike) -> TrajectorySample:
-        """Sample joint and tool states over the whole sequence; see :meth:`Trajectory.sample`."""
-        tc, s, idx, js = self._joint(_times(t))
-        return _with_tool(self.robot, js, tc, s, idx)
+    def _states(self, ta: FloatArray) -> tuple[FloatArray, FloatArray, np.ndarray, JointSample]:
+        return self._joint(ta)
 
     def __repr__(self) -> str:
         return f"TrajectorySequence({len(self._moves)} moves, duration={self.duration:.6g} s)"

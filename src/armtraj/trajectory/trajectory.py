@@ -1,9 +1,10 @@
 """A trajectory is a path composed with a time scaling: ``q(t) = q(s(t))``.
 
-With ``ṡ`` and ``s̈`` from the scaling and ``q'``, ``q''`` from the path, the chain rule gives
-``q̇ = q' ṡ`` and ``q̈ = q' s̈ + q'' ṡ²``. The tool pose, twist and acceleration come from the
-robot's forward kinematics of the composed joint motion (so they describe what the joints
-actually do, not the geometric path they approximate).
+With ``ṡ``, ``s̈``, ``s⃛`` from the scaling and ``q'``, ``q''``, ``q'''`` from the path, the chain
+rule gives ``q̇ = q' ṡ``, ``q̈ = q' s̈ + q'' ṡ²`` and the jerk ``q⃛ = q''' ṡ³ + 3 q'' ṡ s̈ + q' s⃛``.
+The tool pose, twist and acceleration come from the robot's forward kinematics of the composed
+joint motion (so they describe what the joints actually do, not the geometric path they
+approximate); a trajectory without a robot gives the joint quantities only.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from __future__ import annotations
 import abc
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, NamedTuple, cast
 
 import numpy as np
@@ -33,6 +35,7 @@ __all__ = [
     "SETPOINT_SECONDS",
     "Trajectory",
     "TrajectorySample",
+    "TrajectoryState",
     "sample_bytes",
     "time_grid",
     "time_grid_count",
@@ -47,14 +50,14 @@ SETPOINT_SECONDS: float = 2e-6
 def sample_bytes(dof: int) -> int:
     """Estimated peak memory of one row of a :class:`TrajectorySample`, bytes.
 
-    A row holds ``q``, ``qd``, ``qdd`` (``3 dof`` floats), the tool pose (16), twist and
-    acceleration (12), ``t``, ``s`` and ``move`` (3); the factor 2.5 covers the temporaries of
-    the sampling (per-move pieces, the kinematics).
+    A row holds ``q``, ``qd``, ``qdd``, ``qddd`` (``4 dof`` floats), the tool pose (16), twist
+    and acceleration (12), ``t``, ``s`` and ``move`` (3); the factor 2.5 covers the temporaries
+    of the sampling (per-move pieces, the kinematics).
 
     Args:
         dof: Number of joints.
     """
-    return int(8 * (3 * dof + 31) * 2.5)
+    return int(8 * (4 * dof + 31) * 2.5)
 
 
 def time_grid_size(duration: float, step: float, extra: int = 0) -> float:
@@ -80,11 +83,19 @@ def time_grid_size(duration: float, step: float, extra: int = 0) -> float:
 
 
 class JointSample(NamedTuple):
-    """Joint states at ``N`` times: ``q`` (rad or m), ``qd`` (/s), ``qdd`` (/s²), each (N, dof)."""
+    """Joint states at ``N`` times, each ``(N, dof)``.
+
+    Attributes:
+        q: Joint positions, rad (m for prismatic joints).
+        qd: Joint velocities, rad/s.
+        qdd: Joint accelerations, rad/s².
+        qddd: Joint jerks, rad/s³ (NaN where the path gives no third derivative).
+    """
 
     q: FloatArray
     qd: FloatArray
     qdd: FloatArray
+    qddd: FloatArray
 
 
 class TrajectorySample(NamedTuple):
@@ -94,6 +105,7 @@ class TrajectorySample(NamedTuple):
         q: ``(N, dof)`` joint positions, rad (m for prismatic joints).
         qd: ``(N, dof)`` joint velocities, rad/s.
         qdd: ``(N, dof)`` joint accelerations, rad/s².
+        qddd: ``(N, dof)`` joint jerks, rad/s³.
         T_base_tool: ``(N, 4, 4)`` tool poses.
         twist: ``(N, 6)`` tool ``[v; ω]`` in the base frame, m/s and rad/s.
         accel: ``(N, 6)`` tool ``[a; α]`` (classical acceleration of the tool point), m/s² and
@@ -106,12 +118,89 @@ class TrajectorySample(NamedTuple):
     q: FloatArray
     qd: FloatArray
     qdd: FloatArray
+    qddd: FloatArray
     T_base_tool: FloatArray
     twist: FloatArray
     accel: FloatArray
     t: FloatArray
     s: FloatArray
     move: np.ndarray
+
+
+def _no_robot(what: str) -> ArmtrajError:
+    return ArmtrajError(
+        f"trajectory: {what} needs a robot, and this trajectory has none; build it as "
+        "Trajectory(robot, path, scaling) (joint quantities need no robot: at_time(t), "
+        "joint_sample(t))",
+        field="robot",
+    )
+
+
+@dataclass(frozen=True, slots=True)
+class TrajectoryState:
+    """The state of a motion at one time or at ``N`` times, from :meth:`Trajectory.at_time`.
+
+    For a scalar time the joint arrays are ``(dof,)``, the pose ``(4, 4)``, the twist and
+    acceleration ``(6,)`` and ``t``, ``s``, ``move`` are numbers; for ``N`` times they gain a
+    leading axis ``N``. Arrays are read-only.
+
+    Attributes:
+        t: Time from the start of the motion, s.
+        s: Path parameter of the playing move (its unit: m for a Cartesian move).
+        move: Index of the playing move (0 for a single trajectory; at a joining time the
+            later move).
+        q: Joint positions, rad (m for prismatic joints).
+        qd: Joint velocities, rad/s.
+        qdd: Joint accelerations, rad/s².
+        qddd: Joint jerks, rad/s³.
+        has_robot: Whether the tool quantities are available.
+    """
+
+    t: FloatArray | float
+    s: FloatArray | float
+    move: np.ndarray | int
+    q: FloatArray
+    qd: FloatArray
+    qdd: FloatArray
+    qddd: FloatArray
+    _tool: tuple[FloatArray, FloatArray, FloatArray] | None = None
+
+    @property
+    def has_robot(self) -> bool:
+        """Whether the motion has a robot, so that the tool quantities are available."""
+        return self._tool is not None
+
+    def _tool_part(self, k: int, name: str) -> FloatArray:
+        if self._tool is None:
+            raise _no_robot(f"the tool {name}")
+        return self._tool[k]
+
+    @property
+    def T_base_tool(self) -> FloatArray:
+        """Tool pose ``(4, 4)`` (or ``(N, 4, 4)``), m.
+
+        Raises:
+            ArmtrajError: The motion has no robot.
+        """
+        return self._tool_part(0, "pose")
+
+    @property
+    def twist(self) -> FloatArray:
+        """Tool twist ``[v; ω]`` in the base frame, ``(6,)`` (or ``(N, 6)``), m/s and rad/s.
+
+        Raises:
+            ArmtrajError: The motion has no robot.
+        """
+        return self._tool_part(1, "twist")
+
+    @property
+    def accel(self) -> FloatArray:
+        """Tool acceleration ``[a; α]``, ``(6,)`` (or ``(N, 6)``), m/s² and rad/s².
+
+        Raises:
+            ArmtrajError: The motion has no robot.
+        """
+        return self._tool_part(2, "acceleration")
 
 
 def _times(t: ArrayLike) -> FloatArray:
@@ -175,25 +264,121 @@ def time_grid(duration: float, step: float, extra: ArrayLike = ()) -> FloatArray
 class _TimedMotion(abc.ABC):
     """What :class:`Trajectory` and :class:`TrajectorySequence` share.
 
-    A subclass gives ``robot``, ``duration`` and ``sample``; the joint count, the interpolation
-    grid and the dense check follow from them the same way for one move or many.
+    A subclass gives the robot (or ``None``), ``dof``, ``duration`` and ``_states``; sampling,
+    the state at a time, the interpolation grid and the dense check follow from them the same
+    way for one move or many.
     """
 
-    robot: Robot
+    _robot: Robot | None
 
     @property
     @abc.abstractmethod
     def duration(self) -> float:
         """Total time, s."""
 
-    @abc.abstractmethod
-    def sample(self, t: ArrayLike) -> TrajectorySample:
-        """Sample joint and tool states at times ``t``, s."""
-
     @property
+    @abc.abstractmethod
     def dof(self) -> int:
         """Number of joints."""
-        return self.robot.dof
+
+    @abc.abstractmethod
+    def _states(self, ta: FloatArray) -> tuple[FloatArray, FloatArray, np.ndarray, JointSample]:
+        """``(t clipped to [0, duration], s, move index, joint states)`` at ``ta`` ``(N,)``."""
+
+    @property
+    def robot(self) -> Robot:
+        """The robot (forward kinematics, the dense check).
+
+        Raises:
+            ArmtrajError: The motion was built without a robot.
+        """
+        if self._robot is None:
+            raise _no_robot("the robot model (tool quantities, the dense check)")
+        return self._robot
+
+    @property
+    def has_robot(self) -> bool:
+        """Whether the motion has a robot (tool pose, twist and acceleration, the check)."""
+        return self._robot is not None
+
+    def joint_sample(self, t: ArrayLike) -> JointSample:
+        """Joint states only (no kinematics, no robot needed), for fast reference generation.
+
+        Args:
+            t: ``(N,)`` or scalar times, s; outside ``[0, duration]`` the end states are held.
+
+        Returns:
+            A :class:`JointSample` of ``(N, dof)`` arrays.
+        """
+        return self._states(_times(t))[3]
+
+    def sample(self, t: ArrayLike) -> TrajectorySample:
+        """Sample joint and tool states.
+
+        Args:
+            t: ``(N,)`` or scalar times, s; outside ``[0, duration]`` the end states are held.
+
+        Returns:
+            A :class:`TrajectorySample` with ``N`` rows.
+
+        Raises:
+            ArmtrajError: The motion has no robot (use :meth:`at_time` or
+                :meth:`joint_sample` for the joints alone).
+        """
+        robot = self.robot
+        tc, s, idx, js = self._states(_times(t))
+        return _with_tool(robot, js, tc, s, idx)
+
+    def at_time(self, t: ArrayLike) -> TrajectoryState:
+        """The state at a time or at an array of times.
+
+        Args:
+            t: A scalar time or ``(N,)`` times, s, each in ``[0, duration]`` (within
+                ``1e-12`` relative, clipped).
+
+        Returns:
+            A :class:`TrajectoryState`: for a scalar ``t`` the joint arrays are ``(dof,)`` (tool
+            pose ``(4, 4)``, twist and acceleration ``(6,)``), for ``(N,)`` times ``(N, dof)``
+            (``(N, 4, 4)``, ``(N, 6)``). The tool quantities are there when the motion has a
+            robot.
+
+        Raises:
+            ArmtrajError: ``t`` is not finite, not a scalar or 1-D, or outside
+                ``[0, duration]`` (the message names the value and the range).
+        """
+        scalar = np.ndim(t) == 0
+        ta = _times(t)
+        T = self.duration
+        tol = 1e-12 * max(1.0, T)
+        bad = (ta < -tol) | (ta > T + tol)
+        if np.any(bad):
+            v = float(ta[np.flatnonzero(bad)[0]])
+            raise ArmtrajError(
+                f"trajectory: time t = {v:.9g} s is outside the motion [0, {T:.9g}] s",
+                field="t",
+                value=v,
+            )
+        tc, s, idx, js = self._states(ta)
+        tool = None
+        if self._robot is not None:
+            from armtraj.robot.kinematics import tool_state
+
+            tool = tool_state(self._robot, js.q, js.qd, js.qdd)
+        if scalar:
+            q, qd, qdd, qddd = (np.array(a[0]) for a in js)
+            tool = None if tool is None else (tool[0][0], tool[1][0], tool[2][0])
+            out = TrajectoryState(float(tc[0]), float(s[0]), int(idx[0]), q, qd, qdd, qddd,
+                                  tool)
+        else:
+            out = TrajectoryState(tc, s, idx, js.q, js.qd, js.qdd, js.qddd, tool)
+        for a in (out.t, out.s, out.move, out.q, out.qd, out.qdd, out.qddd, *(tool or ())):
+            if isinstance(a, np.ndarray):
+                a.setflags(write=False)
+        return out
+
+    def __call__(self, t: ArrayLike) -> TrajectoryState:
+        """The state at ``t``: the same as :meth:`at_time`."""
+        return self.at_time(t)
 
     def setpoints(self, period: float, *, budget: Budget | None = None) -> TrajectorySample:
         """Samples at the interpolation period, including ``t = duration`` exactly.
@@ -238,7 +423,9 @@ class Trajectory(_TimedMotion):
     """A joint path timed by a scaling: ``q(t) = path(scaling(t))``.
 
     Args:
-        robot: The robot (for forward kinematics and the dense check).
+        robot: The robot (for forward kinematics and the dense check), or ``None`` for
+            joint-only work (:meth:`at_time`, :meth:`joint_sample`; the tool quantities,
+            :meth:`sample`, :meth:`setpoints` and :meth:`check` then need a robot).
         path: A :class:`~armtraj.path.base.JointPath` (for a Cartesian move, the
             :class:`~armtraj.path.ik_path.CartesianJointPath` from the IK along the path).
         scaling: A :class:`~armtraj.timing.base.TimeScaling` from 0 to ``path.s_end``.
@@ -247,8 +434,8 @@ class Trajectory(_TimedMotion):
         ArmtrajError: The path and scaling do not span the same s, or the dofs differ.
     """
 
-    def __init__(self, robot: Robot, path: JointPath, scaling: TimeScaling) -> None:
-        if path.dof != robot.dof:
+    def __init__(self, robot: Robot | None, path: JointPath, scaling: TimeScaling) -> None:
+        if robot is not None and path.dof != robot.dof:
             raise ArmtrajError(
                 f"trajectory: path has {path.dof} joints but robot {robot.name} has {robot.dof}",
                 field="path",
@@ -260,7 +447,7 @@ class Trajectory(_TimedMotion):
                 field="scaling",
                 value=scaling.s_end,
             )
-        self.robot = robot
+        self._robot = robot
         self.path = path
         self.scaling = scaling
 
@@ -268,6 +455,11 @@ class Trajectory(_TimedMotion):
     def duration(self) -> float:
         """Total time, s."""
         return float(self.scaling.duration)
+
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+        return int(self.path.dof)
 
     @property
     def durations(self) -> tuple[float, ...]:
@@ -290,37 +482,18 @@ class Trajectory(_TimedMotion):
         return self.joint_sample(self.duration).q[0]
 
     def _joint(self, ta: FloatArray) -> tuple[FloatArray, JointSample]:
+        """``(s, joint states)`` at times ``ta`` ``(N,)``, s (the chain rule of the module)."""
         sc = self.scaling.evaluate(ta)
         s = np.clip(sc.s, 0.0, self.path.s_end)
         ps = self.path.evaluate(s)
-        sd, sdd = sc.sd[:, None], sc.sdd[:, None]
-        return s, JointSample(ps.q, ps.dq * sd, ps.dq * sdd + ps.ddq * sd * sd)
+        sd, sdd, sddd = sc.sd[:, None], sc.sdd[:, None], sc.sddd[:, None]
+        sd2 = sd * sd
+        qddd = ps.dddq * (sd2 * sd) + ps.ddq * (3.0 * sd * sdd) + ps.dq * sddd
+        return s, JointSample(ps.q, ps.dq * sd, ps.dq * sdd + ps.ddq * sd2, qddd)
 
-    def joint_sample(self, t: ArrayLike) -> JointSample:
-        """Joint states only (no kinematics), for fast reference generation.
-
-        Args:
-            t: ``(N,)`` or scalar times, s (clipped to ``[0, duration]``).
-
-        Returns:
-            A :class:`JointSample` of ``(N, dof)`` arrays.
-        """
-        return self._joint(_times(t))[1]
-
-    def sample(self, t: ArrayLike) -> TrajectorySample:
-        """Sample joint and tool states.
-
-        Args:
-            t: ``(N,)`` or scalar times, s; outside ``[0, duration]`` the end states are held.
-
-        Returns:
-            A :class:`TrajectorySample` with ``N`` rows.
-        """
-        ta = _times(t)
+    def _states(self, ta: FloatArray) -> tuple[FloatArray, FloatArray, np.ndarray, JointSample]:
         s, js = self._joint(ta)
-        return _with_tool(
-            self.robot, js, np.clip(ta, 0.0, self.duration), s, np.zeros(ta.size, dtype=int)
-        )
+        return np.clip(ta, 0.0, self.duration), s, np.zeros(ta.size, dtype=int), js
 
     def __repr__(self) -> str:
         return (
@@ -335,4 +508,4 @@ def _with_tool(
     from armtraj.robot.kinematics import tool_state
 
     T, twist, accel = tool_state(robot, js.q, js.qd, js.qdd)
-    return TrajectorySample(js.q, js.qd, js.qdd, T, twist, accel, t, s, move)
+    return TrajectorySample(js.q, js.qd, js.qdd, js.qddd, T, twist, accel, t, s, move)
