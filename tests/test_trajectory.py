@@ -355,3 +355,83 @@ def test_spline_through_via_points_timed(puma) -> None:
     rep = tr.check(Limits.from_robot(puma, joint_velocity=[2.0] * 6, joint_acceleration=[5.0] * 6))
     assert rep.ok, rep.summary()
     assert "path_position_deviation" not in {e.quantity for e in rep.entries}
+
+
+# ---------------------------------------------------------------------------- standalone use
+def test_a_trajectory_without_a_robot_gives_the_joints(puma) -> None:
+    ptp = SynchronizedPTP(QN, QN + 0.3, 1.0, 2.0, law=TimeLaw.QUINTIC)
+    alone = Trajectory(None, ptp.path, ptp.scaling)
+    full = Trajectory(puma, ptp.path, ptp.scaling)
+    assert not alone.has_robot and full.has_robot and alone.dof == 6
+    t = np.linspace(0.0, alone.duration, 41)
+    st = alone.at_time(t)
+    ref = full.sample(t)
+    for name in ("q", "qd", "qdd", "qddd"):
+        assert getattr(st, name).shape == (41, 6)
+        np.testing.assert_array_equal(getattr(st, name), getattr(ref, name))
+    np.testing.assert_array_equal(alone(t).q, st.q)
+    np.testing.assert_array_equal(st.t, t)
+    np.testing.assert_array_equal(alone.q_end, QN + 0.3)
+    assert not st.has_robot
+    for name, what in (("T_base_tool", "pose"), ("twist", "twist"), ("accel", "acceleration")):
+        with pytest.raises(ArmtrajError, match=f"the tool {what} needs a robot"):
+            getattr(st, name)
+    with pytest.raises(ArmtrajError, match="needs a robot"):
+        alone.sample(t)
+    with pytest.raises(ArmtrajError, match="needs a robot"):
+        alone.setpoints(1e-3)
+    with pytest.raises(ArmtrajError, match="needs a robot"):
+        alone.check(Limits(dof=6, joint_velocity=np.ones(6)))
+    with pytest.raises(ArmtrajError, match="needs a robot"):
+        _ = alone.robot
+    # the check can be given the robot
+    assert alone.check(Limits.from_robot(puma), robot=puma).ok
+
+
+def test_at_time_of_a_scalar_and_of_an_array(puma, paper_lin) -> None:
+    T = paper_lin.duration
+    one = paper_lin.at_time(0.4)
+    many = paper_lin(np.array([0.0, 0.4, T]))
+    assert one.q.shape == (6,) and one.qddd.shape == (6,)
+    assert one.T_base_tool.shape == (4, 4) and one.twist.shape == (6,) and one.accel.shape == (6,)
+    assert isinstance(one.t, float) and isinstance(one.s, float) and one.move == 0
+    assert many.q.shape == (3, 6) and many.T_base_tool.shape == (3, 4, 4)
+    assert many.twist.shape == (3, 6) and many.accel.shape == (3, 6)
+    smp = paper_lin.sample([0.4])
+    for name in ("q", "qd", "qdd", "qddd", "T_base_tool", "twist", "accel"):
+        np.testing.assert_array_equal(getattr(one, name), getattr(smp, name)[0])
+        np.testing.assert_array_equal(getattr(many, name)[1], getattr(smp, name)[0])
+    assert one.s == pytest.approx(float(smp.s[0]), abs=0.0)
+    with pytest.raises(ValueError):
+        one.q[0] = 1.0  # read-only
+    np.testing.assert_array_equal(paper_lin.at_time(T).q, paper_lin.q_end)
+    for bad in (-1e-3, T + 1e-3):
+        with pytest.raises(ArmtrajError, match=r"outside the motion \[0, ") as err:
+            paper_lin.at_time(bad)
+        assert err.value.field == "t" and err.value.value == pytest.approx(bad)
+    with pytest.raises(ArmtrajError, match=r"t = 9 s is outside"):
+        paper_lin.at_time(np.array([0.0, 9.0]))
+    with pytest.raises(ArmtrajError, match="finite"):
+        paper_lin.at_time(math.nan)
+
+
+def test_a_sequence_at_a_time_with_and_without_a_robot(puma) -> None:
+    seq = build_sequence(puma)
+    d = seq.durations
+    t = np.array([0.0, d[0], d[0] + 0.5 * d[1], seq.duration])
+    st = seq.at_time(t)
+    np.testing.assert_array_equal(st.move, [0, 1, 1, 2])
+    smp = seq.sample(t)
+    for name in ("q", "qd", "qdd", "qddd", "T_base_tool", "twist", "accel", "s"):
+        np.testing.assert_array_equal(getattr(st, name), getattr(smp, name))
+    one = seq(d[0])
+    assert one.move == 1 and one.q.shape == (6,)
+    with pytest.raises(ArmtrajError, match="outside the motion"):
+        seq.at_time(seq.duration + 1.0)
+    bare = TrajectorySequence([Trajectory(None, m.path, m.scaling) for m in seq.moves])
+    assert not bare.has_robot and bare.dof == 6
+    np.testing.assert_array_equal(bare.at_time(t).qddd, st.qddd)
+    with pytest.raises(ArmtrajError, match="needs a robot"):
+        bare.sample(t)
+    with pytest.raises(ArmtrajError, match="move 2 has no robot"):
+        TrajectorySequence([seq.moves[0], bare.moves[1]])
