@@ -18,10 +18,11 @@ One :class:`LimitSpec` per limited quantity names it and says where it lives in 
   ``joint_jerk`` reads ``qddd``);
 * the figures and the report: ``label``.
 
-The order of :data:`LIMITS` is the solver's order: velocity-type limits first (their bound feeds
-the torque rows' chord), then accelerations, then torques. Adding a limit is one entry here, one
-field of :class:`~armtraj.limits.Limits` (a typed attribute; a test asserts the two agree) and
-one constraint class (``docs/developer-notes.md`` shows it worked through).
+:data:`LIMITS` is in the order of the fields of :class:`~armtraj.limits.Limits` (and of the
+program keys); :data:`SOLVER_ORDER` sorts it for the solver: velocity-type limits first (their
+bound feeds the torque rows' chord), then accelerations, then torques. Adding a limit is one
+entry here, one field of :class:`~armtraj.limits.Limits` (a typed attribute; a test asserts
+the two agree) and one constraint class (``docs/developer-notes.md`` shows it worked through).
 """
 
 from __future__ import annotations
@@ -33,7 +34,15 @@ from typing import Any
 
 from armtraj.errors import ArmtrajError
 
-__all__ = ["LIMITS", "LimitKind", "LimitSpec", "limit_spec", "program_keys", "unit_of"]
+__all__ = [
+    "LIMITS",
+    "SOLVER_ORDER",
+    "LimitKind",
+    "LimitSpec",
+    "limit_spec",
+    "program_keys",
+    "unit_of",
+]
 
 
 class LimitKind(enum.Enum):
@@ -70,6 +79,9 @@ class LimitSpec:
         sample: Attribute of the dense check's samples the bound applies to (``"qd"``:
             ``(N, dof)`` for a joint limit, ``(N,)`` norms for a norm limit).
         label: Plot and report label, without unit (``"joint velocity"``).
+        always_checked: Whether the dense check reports the quantity when no move limits it
+            (with its peak and ratio 0); ``False`` for quantities costly to form (the torques,
+            by inverse dynamics), reported only when some move sets the limit.
     """
 
     name: str
@@ -84,6 +96,7 @@ class LimitSpec:
     deg_unit: str | None = None
     robot_attr: str | None = None
     joint_key: str | None = None
+    always_checked: bool = True
 
     @property
     def fields(self) -> tuple[str, ...]:
@@ -105,29 +118,40 @@ class LimitSpec:
 
 _C = "armtraj.timing.constraints:"
 
-#: Every limited quantity, in the solver's order (velocity-type first, torque last).
+#: Every limited quantity, in the order of the fields of :class:`~armtraj.limits.Limits`.
 LIMITS: tuple[LimitSpec, ...] = (
     LimitSpec("joint_velocity", LimitKind.JOINT, "rad/s", 1, _C + "JointVelocityConstraint",
               "qd", "joint velocity", prismatic_unit="m/s", deg_key="joint_velocity_deg_s",
               deg_unit="deg/s", robot_attr="velocity_limit", joint_key="velocity"),
-    LimitSpec("tool_speed", LimitKind.NORM, "m/s", 1, _C + "ToolSpeedConstraint",
-              "tool_speed", "tool speed"),
-    LimitSpec("tool_angular_speed", LimitKind.NORM, "rad/s", 1, _C + "ToolSpeedConstraint",
-              "tool_angular_speed", "tool angular speed", deg_key="tool_angular_speed_deg_s",
-              deg_unit="deg/s"),
     LimitSpec("joint_acceleration", LimitKind.JOINT, "rad/s^2", 2,
               _C + "JointAccelerationConstraint", "qdd", "joint acceleration",
               prismatic_unit="m/s^2", deg_key="joint_acceleration_deg_s2", deg_unit="deg/s^2",
               robot_attr="acceleration_limit", joint_key="acceleration"),
+    LimitSpec("joint_torque", LimitKind.JOINT, "N*m", 0, _C + "JointTorqueConstraint", "tau",
+              "joint torque", prismatic_unit="N", robot_attr="torque_limit", joint_key="torque",
+              always_checked=False),
+    LimitSpec("tool_speed", LimitKind.NORM, "m/s", 1, _C + "ToolSpeedConstraint",
+              "tool_speed", "tool speed"),
     LimitSpec("tool_acceleration", LimitKind.NORM, "m/s^2", 2,
               _C + "ToolAccelerationConstraint", "tool_acceleration", "tool acceleration"),
+    LimitSpec("tool_angular_speed", LimitKind.NORM, "rad/s", 1, _C + "ToolSpeedConstraint",
+              "tool_angular_speed", "tool angular speed", deg_key="tool_angular_speed_deg_s",
+              deg_unit="deg/s"),
     LimitSpec("tool_angular_acceleration", LimitKind.NORM, "rad/s^2", 2,
               _C + "ToolAccelerationConstraint", "tool_angular_acceleration",
               "tool angular acceleration", deg_key="tool_angular_acceleration_deg_s2",
               deg_unit="deg/s^2"),
-    LimitSpec("joint_torque", LimitKind.JOINT, "N*m", 0, _C + "JointTorqueConstraint", "tau",
-              "joint torque", prismatic_unit="N", robot_attr="torque_limit", joint_key="torque"),
 )
+
+
+def _solver_rank(spec: LimitSpec) -> int:
+    # velocity-type limits first (their bound feeds the torque rows' chord), then higher
+    # derivatives, then the quantities that do not scale with time (torque) last
+    return spec.order if spec.order > 0 else 1 << 20
+
+
+#: The registry in the solver's order: by time-derivative order, torque last.
+SOLVER_ORDER: tuple[LimitSpec, ...] = tuple(sorted(LIMITS, key=_solver_rank))
 
 _BY_NAME = {spec.name: spec for spec in LIMITS}
 
@@ -157,6 +181,5 @@ def unit_of(name: str, *, prismatic: bool = False) -> str:
 
 
 def program_keys() -> tuple[str, ...]:
-    """Every key of a program's ``limits:`` mapping: the joint limits', then the tool limits'."""
-    ordered = sorted(LIMITS, key=lambda spec: spec.kind is not LimitKind.JOINT)
-    return tuple(k for spec in ordered for k in spec.keys)
+    """Every key of a program's ``limits:`` mapping, in registry order."""
+    return tuple(k for spec in LIMITS for k in spec.keys)

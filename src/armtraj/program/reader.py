@@ -27,6 +27,7 @@ import numpy as np
 
 from armtraj._typing import FloatArray, frozen
 from armtraj.errors import ArmtrajError, ProgramError
+from armtraj.limit_registry import LIMITS, LimitKind, program_keys
 from armtraj.limits import Limits
 from armtraj.program.model import (
     CircMove,
@@ -62,19 +63,8 @@ PROGRAM_KEYS = (
     "start",
     "moves",
 )
-_LIMIT_KEYS = (
-    "joint_velocity",
-    "joint_velocity_deg_s",
-    "joint_acceleration",
-    "joint_acceleration_deg_s2",
-    "joint_torque",
-    "tool_speed",
-    "tool_acceleration",
-    "tool_angular_speed",
-    "tool_angular_speed_deg_s",
-    "tool_angular_acceleration",
-    "tool_angular_acceleration_deg_s2",
-)
+#: Keys of a program's ``limits:`` (the registry's: every limit in SI and its degree form).
+_LIMIT_KEYS = program_keys()
 _KINDS = ("ptp", "lin", "circ", "spline")
 _OVERRIDES = ("speed", "acceleration", "velocity_scale", "acceleration_scale", "profile", "name")
 #: Keys allowed in a move (exactly one of ptp, lin, circ, spline).
@@ -391,12 +381,9 @@ class _Reader:
             d = self.mapping(doc, "limits", "limits")
             self.keys(d, _LIMIT_KEYS, "limits")
             n = robot.dof
-            for name, unit, deg_key, deg_unit in (
-                ("joint_velocity", "rad/s", "joint_velocity_deg_s", "deg/s"),
-                ("joint_acceleration", "rad/s^2", "joint_acceleration_deg_s2", "deg/s^2"),
-                ("joint_torque", "N*m", None, None),
-            ):
-                keys = [k for k in (name, deg_key) if k is not None and k in d]
+            for spec in LIMITS:
+                name, deg_key = spec.name, spec.deg_key
+                keys = [k for k in spec.keys if k in d]
                 if len(keys) > 1:
                     raise self.fail(
                         d, keys[1], f"limits.{keys[1]}", f"give {name} or {deg_key}, not both"
@@ -404,48 +391,24 @@ class _Reader:
                 if not keys or d[keys[0]] is None:
                     continue
                 key = keys[0]
-                u = deg_unit if key == deg_key else unit
+                deg = key == deg_key
+                u = (spec.deg_unit or "") if deg else spec.unit
+                if spec.kind is LimitKind.NORM:
+                    x = self.number(d, key, f"limits.{key}", u, positive=True)
+                    over[name] = math.radians(x) if deg else x
+                    continue
                 if isinstance(d[key], list):
                     v = self.vector(
-                        d, key, f"limits.{key}", n, u or "", allow_null=True, positive=True,
+                        d, key, f"limits.{key}", n, u, allow_null=True, positive=True,
                         label="joint",
                     )
                 else:
-                    v = np.full(n, self.number(d, key, f"limits.{key}", u or "", positive=True))
-                if key == deg_key:
+                    v = np.full(n, self.number(d, key, f"limits.{key}", u, positive=True))
+                if deg:
                     v = np.radians(v)
-                own = getattr(
-                    robot,
-                    {
-                        "joint_velocity": "velocity_limit",
-                        "joint_acceleration": "acceleration_limit",
-                        "joint_torque": "torque_limit",
-                    }[name],
-                )
+                own = (getattr(robot, spec.robot_attr) if spec.robot_attr is not None
+                       else np.full(n, np.inf))
                 over[name] = np.where(np.isnan(v), own, v)
-            for name, unit, deg_key in (
-                ("tool_speed", "m/s", None),
-                ("tool_acceleration", "m/s^2", None),
-                ("tool_angular_speed", "rad/s", "tool_angular_speed_deg_s"),
-                ("tool_angular_acceleration", "rad/s^2", "tool_angular_acceleration_deg_s2"),
-            ):
-                keys = [k for k in (name, deg_key) if k is not None and k in d]
-                if len(keys) > 1:
-                    raise self.fail(
-                        d, keys[1], f"limits.{keys[1]}", f"give {name} or {deg_key}, not both"
-                    )
-                if not keys or d[keys[0]] is None:
-                    continue
-                key = keys[0]
-                u = (
-                    "deg/s"
-                    if key.endswith("_deg_s")
-                    else "deg/s^2"
-                    if key.endswith("_deg_s2")
-                    else unit
-                )
-                x = self.number(d, key, f"limits.{key}", u, positive=True)
-                over[name] = math.radians(x) if key == deg_key else x
         try:
             return Limits.from_robot(robot, **over)
         except ArmtrajError as exc:  # pragma: no cover - every value was checked above

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from armtraj.errors import ArmtrajError
+from armtraj.limit_registry import LIMITS, LimitKind
 from armtraj.limits import Limits
 from armtraj.program.plan import Plan
 from armtraj.report.data import ActiveConstraints, MotionData, MoveDetail
@@ -223,18 +224,7 @@ def plan_summary(
             }
             for pm, rep in zip(plan.moves, checks, strict=True)
         ],
-        "limits": {
-            name: getattr(lim, name)
-            for name in (
-                "joint_velocity",
-                "joint_acceleration",
-                "joint_torque",
-                "tool_speed",
-                "tool_acceleration",
-                "tool_angular_speed",
-                "tool_angular_acceleration",
-            )
-        },
+        "limits": {spec.name: getattr(lim, spec.name) for spec in LIMITS},
         "peaks": [
             {**_entry_dict(e), "noise": (e.quantity, e.joint) in hidden}
             for e in peaks
@@ -254,7 +244,7 @@ def plan_summary(
     }
 
 
-_JOINT_QUANTITIES = ("joint_velocity", "joint_acceleration", "joint_torque")
+_JOINT_QUANTITIES = tuple(spec.name for spec in LIMITS if spec.kind is LimitKind.JOINT)
 _TOOL_GROUPS = (
     ("tool_speed", "tool_angular_speed"),
     ("tool_acceleration", "tool_angular_acceleration"),

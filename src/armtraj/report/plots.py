@@ -21,6 +21,7 @@ from matplotlib.figure import Figure
 
 from armtraj._typing import FloatArray
 from armtraj.errors import ArmtrajError
+from armtraj.limit_registry import limit_spec
 from armtraj.limits import Limits
 from armtraj.report.data import ActiveConstraints, MotionData, MoveDetail
 
@@ -75,9 +76,10 @@ PATH_SEGMENTS = 600
 _QUANTITY = {
     # name: (label, unit for revolute joints, data attribute, Limits field or None)
     "position": ("joint angle", "rad", "q", None),
-    "velocity": ("joint velocity", "rad/s", "qd", "joint_velocity"),
-    "acceleration": ("joint acceleration", "rad/s$^2$", "qdd", "joint_acceleration"),
-    "torque": ("joint torque", "N·m", "tau", "joint_torque"),
+    "velocity": (limit_spec("joint_velocity").label, "rad/s", "qd", "joint_velocity"),
+    "acceleration": (limit_spec("joint_acceleration").label, "rad/s$^2$", "qdd",
+                     "joint_acceleration"),
+    "torque": (limit_spec("joint_torque").label, "N·m", "tau", "joint_torque"),
 }
 
 

@@ -17,7 +17,7 @@ import numpy as np
 
 from armtraj._typing import FloatArray
 from armtraj.errors import ArmtrajError
-from armtraj.limit_registry import LIMITS, LimitSpec
+from armtraj.limit_registry import SOLVER_ORDER, LimitSpec
 from armtraj.limits import Limits
 from armtraj.timing.constraints import StageConstraint, build_constraints
 
@@ -103,13 +103,13 @@ class ConstraintSet:
 
     @classmethod
     def build(cls, robot: Robot | None, limits: Limits, *,
-              registry: tuple[LimitSpec, ...] = LIMITS) -> ConstraintSet:
+              registry: tuple[LimitSpec, ...] = SOLVER_ORDER) -> ConstraintSet:
         """The constraint set of ``limits`` (validated against ``robot``).
 
         Args:
             robot: The robot model (``None`` for joint limits only).
             limits: The limits.
-            registry: The limit declarations (default the library's).
+            registry: The limit declarations in the solver's order (default the library's).
 
         Raises:
             ArmtrajError: A tool or torque limit without a robot, or the dofs differ.

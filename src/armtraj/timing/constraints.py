@@ -43,7 +43,7 @@ import numpy as np
 
 from armtraj._typing import FloatArray
 from armtraj.errors import ArmtrajError
-from armtraj.limit_registry import LIMITS, LimitSpec
+from armtraj.limit_registry import SOLVER_ORDER, LimitSpec
 from armtraj.limits import Limits
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -269,9 +269,9 @@ class StageConstraint(ABC):
             spec: The registry entry (:data:`armtraj.limit_registry.LIMITS`).
             limits: The limits.
         """
-        if not limits.is_set(spec.name):
-            return None
         values = [getattr(limits, f) for f in spec.fields]
+        if not any(bool(np.any(np.isfinite(v))) for v in values):
+            return None
         return cls(*values)  # type: ignore[call-arg]
 
     def has_viscous(self, ps: PathSamples, ng: int) -> bool:
@@ -661,13 +661,14 @@ class ToolAccelerationConstraint(StageConstraint):
 
 
 def build_constraints(robot: Robot | None, limits: Limits,
-                      registry: tuple[LimitSpec, ...] = LIMITS) -> list[StageConstraint]:
+                      registry: tuple[LimitSpec, ...] = SOLVER_ORDER) -> list[StageConstraint]:
     """The stage constraints of every set limit (unset limits drop out), in registry order.
 
     Args:
         robot: The robot model; required when a tool or torque limit is set.
         limits: The limits.
-        registry: The limit declarations to build from (default the library's).
+        registry: The limit declarations to build from, in the solver's order (default the
+            library's, :data:`armtraj.limit_registry.SOLVER_ORDER`).
 
     Returns:
         One constraint per set limit; velocity-type ones come first in the registry (their

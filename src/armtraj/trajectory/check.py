@@ -12,7 +12,12 @@ Ratios: for a quantity ``x`` with bounds ``lo < 0 < hi`` (velocity, acceleration
 ratio is ``max(x / hi, x / lo)``; for the joint position range ``[lo, hi]`` it is
 ``|x - c| / h`` with the centre ``c`` and half-width ``h`` (1 on a bound); for a norm it is
 ``|x| / limit``. A ratio up to ``1 + LIMIT_RTOL`` passes. Unset limits (inf) give ratio 0 and are
-reported with their peak value but never fail.
+reported with their peak value but never fail (torques only when some move limits them).
+
+The checked limits are those of the limit registry (:data:`armtraj.limit_registry.LIMITS`): each
+entry names the attribute of the check's samples its bound applies to (``qd``, ``qdd``, ``tau``,
+``tool_speed``, ...), so a new limit is checked here without a change to this module as long as
+its sample exists.
 """
 
 from __future__ import annotations
@@ -20,12 +25,14 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from armtraj._typing import FloatArray
 from armtraj.errors import ArmtrajError
+from armtraj.limit_registry import LIMITS, LimitKind, unit_of
 from armtraj.tolerances import CHECK_DT, LIMIT_RTOL
 from armtraj.trajectory.trajectory import _with_tool, time_grid, time_grid_size
 
@@ -54,35 +61,60 @@ def check_bytes(dof: int) -> int:
     """
     return 8 * (24 * dof + 80)
 
+#: Units of the checked quantities that are not limits (the limits' are in the registry).
 _UNITS = {
     "joint_position": "rad",
-    "joint_velocity": "rad/s",
-    "joint_acceleration": "rad/s^2",
-    "joint_torque": "N*m",
-    "tool_speed": "m/s",
-    "tool_acceleration": "m/s^2",
-    "tool_angular_speed": "rad/s",
-    "tool_angular_acceleration": "rad/s^2",
     "path_position_deviation": "m",
     "path_orientation_deviation": "rad",
 }
+_PRISMATIC_UNITS = {"joint_position": "m"}
 
 
-_PRISMATIC_UNITS = {
-    "joint_position": "m",
-    "joint_velocity": "m/s",
-    "joint_acceleration": "m/s^2",
-    "joint_torque": "N",
-}
-_JOINT_LIMITS = tuple(
-    f"joint_{q}{m}" for q in ("velocity", "acceleration", "torque") for m in ("", "_min")
-)
-_TOOL_LIMITS = (
-    "tool_speed",
-    "tool_acceleration",
-    "tool_angular_speed",
-    "tool_angular_acceleration",
-)
+def _unit(name: str, prismatic: bool = False) -> str:
+    if name in _UNITS:
+        return _PRISMATIC_UNITS.get(name, _UNITS[name]) if prismatic else _UNITS[name]
+    return unit_of(name, prismatic=prismatic)
+
+
+class _Samples:
+    """The dense check's samples, ``(N, ...)``: what a registry entry's ``sample`` names.
+
+    ``q``, ``qd``, ``qdd`` ``(N, dof)`` (rad, rad/s, rad/s²), ``twist`` and ``accel``
+    ``(N, 6)``; the tool norms ``(N,)`` and the torques ``tau`` ``(N, dof)`` (N·m, inverse
+    dynamics) are formed on first use.
+    """
+
+    def __init__(self, robot: Robot, q: FloatArray, qd: FloatArray, qdd: FloatArray,
+                 twist: FloatArray, accel: FloatArray) -> None:
+        self.robot = robot
+        self.q, self.qd, self.qdd, self.twist, self.accel = q, qd, qdd, twist, accel
+
+    @cached_property
+    def tau(self) -> FloatArray:
+        """``(N, dof)`` joint torques, N·m."""
+        from armtraj.robot.dynamics import inverse_dynamics
+
+        return inverse_dynamics(self.robot, self.q, self.qd, self.qdd)
+
+    @cached_property
+    def tool_speed(self) -> FloatArray:
+        """``(N,)`` tool-point speed, m/s."""
+        return np.linalg.norm(self.twist[:, :3], axis=1)
+
+    @cached_property
+    def tool_angular_speed(self) -> FloatArray:
+        """``(N,)`` tool angular speed, rad/s."""
+        return np.linalg.norm(self.twist[:, 3:], axis=1)
+
+    @cached_property
+    def tool_acceleration(self) -> FloatArray:
+        """``(N,)`` norm of the tool-point acceleration, m/s²."""
+        return np.linalg.norm(self.accel[:, :3], axis=1)
+
+    @cached_property
+    def tool_angular_acceleration(self) -> FloatArray:
+        """``(N,)`` norm of the tool angular acceleration, rad/s²."""
+        return np.linalg.norm(self.accel[:, 3:], axis=1)
 
 
 def _json_float(x: float) -> float | None:
@@ -327,7 +359,7 @@ def check(
     g_p: list[FloatArray] = []
     g_r: list[FloatArray] = []
     start = 0.0
-    lim_parts: dict[str, list[FloatArray]] = {n: [] for n in (*_JOINT_LIMITS, *_TOOL_LIMITS)}
+    lim_parts: dict[str, list[FloatArray]] = {f: [] for spec in LIMITS for f in spec.fields}
     from armtraj.path.cartesian import rotation_angle
 
     for k, m in enumerate(motion.moves):
@@ -352,12 +384,14 @@ def check(
             for lst in (g_p, g_r):
                 lst.append(np.full(tl.size, np.inf))
         lk = per_move[k]
-        for name in _JOINT_LIMITS:
-            lim_parts[name].append(
-                np.broadcast_to(np.asarray(getattr(lk, name)), (tl.size, rb.dof))
-            )
-        for name in _TOOL_LIMITS:
-            lim_parts[name].append(np.full(tl.size, float(getattr(lk, name))))
+        for spec in LIMITS:
+            for name in spec.fields:
+                if spec.kind is LimitKind.JOINT:
+                    lim_parts[name].append(
+                        np.broadcast_to(np.asarray(getattr(lk, name)), (tl.size, rb.dof))
+                    )
+                else:
+                    lim_parts[name].append(np.full(tl.size, float(getattr(lk, name))))
         start += m.duration
     lims = {name: np.concatenate(v) for name, v in lim_parts.items()}
     t = np.concatenate(parts["t"])
@@ -383,21 +417,21 @@ def check(
                     float(t[ij]),
                     float(s[ij]),
                     int(move[ij]),
-                    _UNITS[name] if rb.is_revolute[j] else _PRISMATIC_UNITS[name],
+                    _unit(name, prismatic=not rb.is_revolute[j]),
                 )
             )
 
     r, side = _ratio_range(q, np.asarray(rb.q_lower), np.asarray(rb.q_upper))
     add_joint("joint_position", q, r, side)
-    for name, x in (("joint_velocity", qd), ("joint_acceleration", qdd)):
-        r, side = _ratio_asym(x, lims[name], lims[name + "_min"])
-        add_joint(name, x, r, side)
-    if any(lk.has_torque for lk in per_move):
-        from armtraj.robot.dynamics import inverse_dynamics
-
-        tau = inverse_dynamics(rb, q, qd, qdd)
-        r, side = _ratio_asym(tau, lims["joint_torque"], lims["joint_torque_min"])
-        add_joint("joint_torque", tau, r, side)
+    smp_all = _Samples(rb, q, qd, qdd, twist, accel)
+    for spec in LIMITS:
+        if spec.kind is not LimitKind.JOINT:
+            continue
+        if not spec.always_checked and not any(lk.is_set(spec.name) for lk in per_move):
+            continue
+        x = getattr(smp_all, spec.sample)
+        r, side = _ratio_asym(x, lims[spec.name], lims[spec.name + "_min"])
+        add_joint(spec.name, x, r, side)
 
     def add_norm(name: str, x: FloatArray, limit: FloatArray) -> None:
         with np.errstate(invalid="ignore"):
@@ -413,18 +447,15 @@ def check(
                 float(t[i]),
                 float(s[i]),
                 int(move[i]),
-                _UNITS[name],
+                _unit(name),
             )
         )
 
     n = t.size
-    for name, x in (
-        ("tool_speed", np.linalg.norm(twist[:, :3], axis=1)),
-        ("tool_angular_speed", np.linalg.norm(twist[:, 3:], axis=1)),
-        ("tool_acceleration", np.linalg.norm(accel[:, :3], axis=1)),
-        ("tool_angular_acceleration", np.linalg.norm(accel[:, 3:], axis=1)),
-    ):
-        add_norm(name, x, lims[name])
+    for spec in sorted(LIMITS, key=lambda sp: sp.order):  # speeds, then accelerations
+        if spec.kind is LimitKind.NORM and (
+                spec.always_checked or any(lk.is_set(spec.name) for lk in per_move)):
+            add_norm(spec.name, getattr(smp_all, spec.sample), lims[spec.name])
     if any(getattr(m.path, "cartesian", None) is not None for m in motion.moves):
         add_norm("path_position_deviation", np.concatenate(dev_p), np.concatenate(g_p))
         add_norm("path_orientation_deviation", np.concatenate(dev_r), np.concatenate(g_r))
