@@ -17,7 +17,8 @@ import armtraj
 from armtraj.errors import ArmtrajError, JointLimitError, SingularityError, UnreachableError
 from armtraj.robot import ik as ikmod
 from armtraj.robot import ik_numeric
-from armtraj.robot.model import Robot, robot_from_dh, rot_axis, transl
+from armtraj.robot.ik import puma
+from armtraj.robot.model import DHConvention, Robot, robot_from_dh, rot_axis, transl
 from armtraj.tolerances import IK_POS_TOL, IK_ROT_TOL
 
 PUMA = armtraj.load_robot("puma560")
@@ -156,11 +157,12 @@ def test_compiled_closed_form_matches_numpy_reference(robot: Robot) -> None:
     T = robot.fk(q)
     seed = rng.uniform(-1, 1, (400, 6))
     g = ikmod.puma_geometry(robot)
-    fast = ikmod._closed_form(robot, robot._ik_solver, T, seed)
-    ref = ikmod._closed_form_numpy(g, ikmod._flange_in_frame0(robot, T), seed)
+    assert robot.ik_solver is not None
+    fast = robot.ik_solver.branches(T, seed)
+    ref = puma.closed_form_numpy(g, puma.flange_in_frame0(robot, T), seed)
     np.testing.assert_allclose(_wrapdiff(fast.q, ref.q), 0.0, atol=1e-9)
     np.testing.assert_array_equal(fast.singular, ref.singular)
-    np.testing.assert_array_equal(fast.wrist_free, ref.wrist_free)
+    np.testing.assert_array_equal(fast.free, ref.free)
     np.testing.assert_allclose(fast.miss, ref.miss, atol=1e-12)
 
 
@@ -464,8 +466,10 @@ def test_continuity_kernel_matches_reference() -> None:
     q0 = rng.uniform(-3, 3, 6)
     rev = np.array([True, True, True, True, True, False])
     np.testing.assert_allclose(
-        ikmod.select_continuous(cand, free, slope, q0, rev),
-        ikmod.select_continuous_reference(cand, free, slope, q0, rev),
+        ikmod.select_continuous(cand, free, slope, q0, rev, free_joint=3, coupled_joint=5),
+        ikmod.select_continuous_reference(
+            cand, free, slope, q0, rev, free_joint=3, coupled_joint=5
+        ),
         atol=1e-13,
     )
 
@@ -667,3 +671,81 @@ def test_unreachable_distance_with_tool_offset_and_base() -> None:
     best = min(fits, key=lambda f: f.cost)
     miss = float(np.linalg.norm(best.fun[:3]))
     assert ei.value.distance == pytest.approx(miss, abs=1e-6)
+
+
+# ---------------------------------------------------------------------------- solver protocol
+def test_registry_matches_puma_and_gives_reasons_for_others() -> None:
+    """The PUMA family matches the PUMA 560; the UR5 gets the reason why not."""
+    (m,) = ikmod.closed_form_matches(PUMA)
+    assert m.matched and m.family == "puma" and m.reason == ""
+    assert isinstance(PUMA.ik_solver, ikmod.PumaSolver)
+    (no,) = ikmod.closed_form_matches(UR5)
+    assert not no.matched and no.solver is None
+    assert no.reason.startswith("ur5 ") and "alpha3" in no.reason
+    assert UR5.ik_solver is None
+    modified = robot_from_dh("mod", [[0, 0, 0, 0]] * 6, convention=DHConvention.MODIFIED)
+    assert "modified DH" in ikmod.PUMA.match(modified).reason
+    assert "needs 6" in ikmod.PUMA.match(robot_from_dh("two", [[1, 0, 0, 0]] * 2)).reason
+
+
+def test_labels_and_branch_count_come_from_the_solver() -> None:
+    solver = PUMA.ik_solver
+    assert solver is not None
+    sols = PUMA.ik_all(PUMA.fk(QN))
+    assert sols.labels == solver.labels
+    assert len(sols) == len(solver.labels) == 8
+    assert solver.continuation(5) == (4, 5)
+
+
+def test_empty_family_list_forces_the_numerical_solver() -> None:
+    T = PUMA.fk(QN)
+    sols = ikmod.ik_all(PUMA, T, families=())
+    assert sols.method is ikmod.IKMethod.NUMERIC
+    q = PUMA.ik(T, QN, families=())
+    np.testing.assert_allclose(PUMA.fk(q), T, atol=1e-8)
+
+
+class _Reversed:
+    """A test family: the PUMA closed form with its branches in reverse order, own labels."""
+
+    name = "reversed"
+
+    def match(self, robot: Robot) -> ikmod.Match:
+        inner = ikmod.PUMA.match(robot).solver
+        if inner is None:
+            return ikmod.Match(family=self.name, solver=None, reason="not PUMA-type")
+        return ikmod.Match(family=self.name, solver=_ReversedSolver(inner))
+
+
+class _ReversedSolver:
+    def __init__(self, inner: ikmod.ClosedFormSolver) -> None:
+        self.inner = inner
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        return tuple(f"rev:{x}" for x in reversed(self.inner.labels))
+
+    def branches(self, T: np.ndarray, seed: np.ndarray) -> ikmod.Branches:
+        b = self.inner.branches(T, seed)
+        return ikmod.Branches(
+            q=b.q[:, ::-1], singular=b.singular[:, ::-1], free=b.free[:, ::-1],
+            slope=b.slope[:, ::-1], miss=b.miss, free_joint=b.free_joint,
+            coupled_joint=b.coupled_joint,
+        )
+
+    def continuation(self, branch: int) -> tuple[int, ...]:
+        k = len(self.labels) - 1
+        return tuple(sorted(k - c for c in self.inner.continuation(k - branch)))
+
+
+def test_a_second_family_is_tried_first_and_used_along_paths() -> None:
+    fams = (_Reversed(), ikmod.PUMA)
+    T = PUMA.fk(QN)
+    sols = ikmod.ik_all(PUMA, T, families=fams)
+    assert sols.labels[0] == "rev:left/down/flip"
+    ref = PUMA.ik_all(T)
+    np.testing.assert_allclose(sols.q[::-1], ref.q, atol=1e-12)
+    s = np.linspace(0.0, 1.0, 50)
+    qs = QN + s[:, None] * np.radians([10, -5, 8, 20, 15, -10])
+    Ts = PUMA.fk(qs)
+    np.testing.assert_allclose(ikmod.ik(PUMA, Ts, QN, families=fams), PUMA.ik(Ts, QN), atol=1e-12)

@@ -11,7 +11,15 @@ import pytest
 import armtraj
 from armtraj.errors import ArmtrajError
 from armtraj.robot import kinematics
-from armtraj.robot.model import Joint, JointKind, Robot, dh_joint, rot_axis, transl
+from armtraj.robot.model import (
+    DHConvention,
+    Joint,
+    JointKind,
+    Robot,
+    dh_joint,
+    rot_axis,
+    transl,
+)
 
 
 def _random_transform(rng: np.random.Generator, scale: float = 0.3) -> np.ndarray:
@@ -67,7 +75,7 @@ def _robots() -> list[Robot]:
             dh_joint(0.3, 0.0, 0.2, name="r1"),
             dh_joint(0.25, math.pi, 0.0, name="r2"),
             dh_joint(0.0, 0.0, 0.1, kind=JointKind.PRISMATIC, name="p3"),
-            dh_joint(0.0, 0.0, 0.05, modified=True, name="r4"),
+            dh_joint(0.0, 0.0, 0.05, convention=DHConvention.MODIFIED, name="r4"),
         ),
         tool=transl(0.01, 0.02, 0.1) @ rot_axis("y", 0.3),
     )

@@ -16,7 +16,7 @@ import pytest
 import armtraj
 from armtraj.errors import ArmtrajError
 from armtraj.robot import kinematics
-from armtraj.robot.model import Joint, JointKind, Robot, dh_joint
+from armtraj.robot.model import DHConvention, Joint, JointKind, Robot, dh_joint
 
 REF_ATOL = 1e-12  # compiled vs NumPy reference (same recursion, different summation order)
 
@@ -45,7 +45,7 @@ def _random_dh_chain(seed: int) -> Robot:
             float(rng.uniform(-math.pi, math.pi)),
             float(rng.uniform(-0.3, 0.3)),
             float(rng.uniform(-math.pi, math.pi)),
-            modified=bool(i % 2),
+            convention=DHConvention.MODIFIED if i % 2 else DHConvention.STANDARD,
             kind=k,
             name=f"d{i + 1}",
         )

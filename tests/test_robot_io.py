@@ -635,3 +635,33 @@ def test_robot_yaml_doc_example_loads():
     np.testing.assert_allclose(robot.fk([0.0, 0.0])[:3, 3], [0.9, 0.0, 0.1], atol=1e-15)
     np.testing.assert_allclose(robot.velocity_limit, np.radians([120, 180]))
     assert math.isinf(robot.torque_limit[0]) and robot.drives[0].armature == pytest.approx(1.0)
+
+
+def test_invalid_dh_table_on_replace_is_an_armtraj_error() -> None:
+    """``replace(dh=...)`` with a table of the wrong shape raises the library's error."""
+    robot = armtraj.load_robot("puma560")
+    with pytest.raises(ArmtrajError, match=r"dh must be a finite \(6, 4\) table.*\(5, 4\)"):
+        robot.replace(dh=np.zeros((5, 4)))
+    with pytest.raises(ArmtrajError, match="finite"):
+        robot.replace(dh=np.full((6, 4), np.nan))
+    with pytest.raises(ArmtrajError, match="unknown field 'dh_table'"):
+        robot.replace(dh_table=np.zeros((6, 4)))
+    with pytest.raises(ArmtrajError, match="DHConvention"):
+        robot.replace(dh_convention="modified_dh")
+
+
+def test_dh_convention_round_trips_through_yaml_and_urdf() -> None:
+    from armtraj.robot.model import DHConvention, robot_from_dh
+
+    table = [[0.1, 0.5, 0.2, 0.0], [0.3, -0.4, 0.0, 0.1], [0.0, 1.2, 0.15, 0.0]]
+    robot = robot_from_dh("m3", table, convention=DHConvention.MODIFIED)
+    assert robot.dh_convention is DHConvention.MODIFIED
+    assert robot_to_dict(robot)["convention"] == "modified_dh"
+    back = robot_from_dict(robot_to_dict(robot))
+    assert back.dh_convention is DHConvention.MODIFIED
+    via_urdf = load_urdf(robot_to_urdf(robot))
+    assert via_urdf.dh_convention is DHConvention.MODIFIED
+    q = np.array([0.3, -0.2, 0.9])
+    np.testing.assert_allclose(via_urdf.fk(q), robot.fk(q), atol=1e-12)
+    with pytest.raises(ArmtrajError, match="DH table"):
+        robot_from_dh("bad", [[0.0, 0.0, 0.0]])

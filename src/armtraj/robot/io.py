@@ -17,6 +17,7 @@ import yaml
 
 from armtraj.errors import ArmtrajError
 from armtraj.robot.model import (
+    DHConvention,
     Drive,
     Joint,
     JointKind,
@@ -208,7 +209,7 @@ def _joint_from_dict(
         d = _num(jd, "d", where, 0.0) or 0.0
         theta = _angle(jd, "theta", where, 0.0) or 0.0
         joint = dh_joint(
-            a, alpha, d, theta, modified=convention == "modified_dh", kind=kind, name=name, **lim
+            a, alpha, d, theta, convention=DHConvention(convention), kind=kind, name=name, **lim
         )
         dh_row = [a, alpha, d, theta]
     link = LinkInertia(
@@ -330,7 +331,9 @@ def robot_from_dict(d: Any, *, source: str = "robot") -> Robot:
         payload=payload,
         gravity=_vector(d.get("gravity", [0.0, 0.0, -9.81]), 3, "gravity"),
         dh=dh,
-        dh_modified=convention == "modified_dh",
+        dh_convention=(
+            DHConvention(convention) if convention != "general" else DHConvention.STANDARD
+        ),
         description=str(d.get("description", "")),
         sources={str(k): str(v) for k, v in (d.get("sources") or {}).items()},
     )
@@ -355,7 +358,7 @@ def robot_to_dict(robot: Robot) -> dict[str, Any]:
     """The documented mapping of a robot; :func:`robot_from_dict` reads it back exactly."""
     convention = "general"
     if robot.dh is not None:
-        convention = "modified_dh" if robot.dh_modified else "standard_dh"
+        convention = robot.dh_convention.value
     joints = []
     for i, (j, link, drive) in enumerate(zip(robot.joints, robot.links, robot.drives, strict=True)):
         jd: dict[str, Any] = {"name": j.name, "type": j.kind.value}

@@ -20,9 +20,11 @@ if TYPE_CHECKING:  # pragma: no cover
     from armtraj.robot.model import Robot
 
 __all__ = [
+    "affine_mul",
     "fk",
     "fk_numpy",
     "jacobian_dot",
+    "joint_matrix",
     "tool_path_derivatives",
     "tool_state",
     "tool_velocity_acceleration",
@@ -51,7 +53,7 @@ def fk_numpy(robot: Robot, q: ArrayLike) -> FloatArray:
 
 
 @numba.njit(cache=True, inline="always")
-def _joint_matrix(
+def joint_matrix(
     C0: FloatArray,
     C1: FloatArray,
     C2: FloatArray,
@@ -75,7 +77,7 @@ def _joint_matrix(
 
 
 @numba.njit(cache=True, inline="always")
-def _affine_mul(T: FloatArray, A: FloatArray, out: FloatArray) -> None:  # pragma: no cover
+def affine_mul(T: FloatArray, A: FloatArray, out: FloatArray) -> None:  # pragma: no cover
     """``out[:3] = (T @ A)[:3]`` for affine 3x4 blocks (bottom rows implicit)."""
     for r in range(3):
         t0, t1, t2 = T[r, 0], T[r, 1], T[r, 2]
@@ -106,12 +108,12 @@ def _fk_kernel(
             for k in range(4):
                 T[r, k] = base[r, k]
         for i in range(dof):
-            _joint_matrix(C0, C1, C2, rev, off, i, q[n, i], A)
-            _affine_mul(T, A, W)
+            joint_matrix(C0, C1, C2, rev, off, i, q[n, i], A)
+            affine_mul(T, A, W)
             for r in range(3):
                 for k in range(4):
                     T[r, k] = W[r, k]
-        _affine_mul(T, tool, W)
+        affine_mul(T, tool, W)
         for r in range(3):
             for k in range(4):
                 out[n, r, k] = W[r, k]

@@ -31,11 +31,13 @@ import numpy as np
 from armtraj._typing import ArrayLike, FloatArray, frozen
 from armtraj.errors import ArmtrajError
 from armtraj.robot.chain import KinematicChain
+from armtraj.tolerances import IK_POS_TOL, IK_ROT_TOL
 
 if TYPE_CHECKING:  # pragma: no cover
-    pass
+    from armtraj.robot.ik import ClosedFormFamily, ClosedFormSolver, IKSolutions
 
 __all__ = [
+    "DHConvention",
     "Drive",
     "Joint",
     "JointKind",
@@ -53,6 +55,20 @@ class JointKind(enum.Enum):
 
     REVOLUTE = "revolute"
     PRISMATIC = "prismatic"
+
+
+class DHConvention(enum.Enum):
+    """How a DH row places a joint (the values are the robot-file names, ``docs/robot-yaml.md``).
+
+    Attributes:
+        STANDARD: Standard DH (Corke, Spong): ``Rz(θ) Tz(d) Tx(a) Rx(α)``; link ``i``'s frame
+            is at the distal end of link ``i``.
+        MODIFIED: Modified DH (Craig): ``Rx(α) Tx(a) Rz(θ) Tz(d)``; link ``i``'s frame is at
+            joint ``i``.
+    """
+
+    STANDARD = "standard_dh"
+    MODIFIED = "modified_dh"
 
 
 def transl(x: float, y: float, z: float) -> FloatArray:
@@ -282,7 +298,7 @@ def dh_joint(
     d: float,
     theta: float = 0.0,
     *,
-    modified: bool = False,
+    convention: DHConvention = DHConvention.STANDARD,
     kind: JointKind = JointKind.REVOLUTE,
     name: str = "",
     **limits: float,
@@ -298,12 +314,13 @@ def dh_joint(
         alpha: Link twist, rad.
         d: Link offset, m (the joint offset for a prismatic joint).
         theta: Joint angle offset, rad (the fixed angle for a prismatic joint).
-        modified: Use the modified (Craig) convention.
+        convention: Standard (Corke) or modified (Craig) DH.
         kind: Joint kind.
         name: Joint name.
         **limits: Passed to :class:`Joint` (``lower``, ``upper``, ``velocity``, ...).
     """
     z = np.array([0.0, 0.0, 1.0])
+    modified = DHConvention(convention) is DHConvention.MODIFIED
     if kind is JointKind.REVOLUTE:
         offset = theta
         if modified:
@@ -337,7 +354,7 @@ class Robot:
         gravity: Gravity in the base-reference frame, (3,), m/s².
         dh: The DH table the chain was built from, (dof, 4) rows ``[a, alpha, d, theta]``, or
             ``None``. Used to recognise arms with a closed-form inverse kinematics.
-        dh_modified: Whether ``dh`` is in the modified convention.
+        dh_convention: The convention of ``dh``.
         description: One line about the robot.
         sources: Where each group of parameters comes from (key -> citation).
     """
@@ -351,7 +368,7 @@ class Robot:
     payload: Payload | None = None
     gravity: FloatArray = field(default_factory=lambda: frozen([0.0, 0.0, -9.81]))
     dh: FloatArray | None = None
-    dh_modified: bool = False
+    dh_convention: DHConvention = DHConvention.STANDARD
     description: str = ""
     sources: dict[str, str] = field(default_factory=dict)
 
@@ -376,7 +393,22 @@ class Robot:
             raise ArmtrajError(f"robot {self.name}: gravity must be a finite 3-vector")
         object.__setattr__(self, "gravity", frozen(g))
         if self.dh is not None:
-            object.__setattr__(self, "dh", frozen(self.dh, (n, 4)))
+            dh = np.asarray(self.dh, dtype=float)
+            if dh.shape != (n, 4) or not np.all(np.isfinite(dh)):
+                raise ArmtrajError(
+                    f"robot {self.name}: dh must be a finite ({n}, 4) table of rows "
+                    f"[a, alpha, d, theta], one per joint, got shape {dh.shape}",
+                    field="dh",
+                    value=dh.shape,
+                )
+            object.__setattr__(self, "dh", frozen(dh))
+        if not isinstance(self.dh_convention, DHConvention):
+            raise ArmtrajError(
+                f"robot {self.name}: dh_convention must be a DHConvention, got "
+                f"{self.dh_convention!r}",
+                field="dh_convention",
+                value=self.dh_convention,
+            )
         object.__setattr__(self, "sources", dict(self.sources))
 
     # ------------------------------------------------------------------ basic properties
@@ -394,11 +426,20 @@ class Robot:
         return KinematicChain.from_joints(self.joints, self.base, self.tool)
 
     @cached_property
-    def _ik_solver(self) -> Any:
-        """Closed-form IK data (``armtraj.robot.ik.closed_form_solver``) or ``None``; cached."""
-        from armtraj.robot import ik
+    def ik_solver(self) -> ClosedFormSolver | None:
+        """The closed-form IK solver of the first matching family, or ``None``; cached.
 
-        return ik.closed_form_solver(self)
+        See :func:`armtraj.robot.ik.registry.closed_form_solver`; ``None`` means the numerical
+        solver is used.
+        """
+        from armtraj.robot.ik import closed_form_solver
+
+        return closed_form_solver(self)
+
+    @property
+    def _ik_solver(self) -> ClosedFormSolver | None:
+        """Former name of :attr:`ik_solver` (read by ``benchmarks/bench_kinematics.py``)."""
+        return self.ik_solver
 
     def _limit(self, name: str) -> FloatArray:
         return frozen([getattr(j, name) for j in self.joints])
@@ -434,7 +475,19 @@ class Robot:
         return self.chain.revolute
 
     def replace(self, **changes: Any) -> Robot:
-        """Return a copy with some fields changed (the original is untouched)."""
+        """Return a copy with some fields changed (the original is untouched).
+
+        Raises:
+            ArmtrajError: A field name is unknown, or a new value is invalid.
+        """
+        names = {f.name for f in dataclasses.fields(self)}
+        unknown = sorted(set(changes) - names)
+        if unknown:
+            raise ArmtrajError(
+                f"robot {self.name}: replace() got unknown field {unknown[0]!r} "
+                f"(fields: {', '.join(sorted(names))})",
+                field=unknown[0],
+            )
         return dataclasses.replace(self, **changes)
 
     def with_payload(self, payload: Payload | None) -> Robot:
@@ -469,7 +522,7 @@ class Robot:
 
     # ------------------------------------------------------------------ kinematics
     def fk_all(self, q: ArrayLike) -> FloatArray:
-        """Frames of every link in the base-reference frame.
+        """Frames of every link in the world frame (the frame of :meth:`fk`).
 
         Args:
             q: Joint positions, ``(..., dof)``, rad or m.
@@ -492,13 +545,19 @@ class Robot:
         return out.reshape(*lead, self.dof + 2, 4, 4)
 
     def fk(self, q: ArrayLike) -> FloatArray:
-        """Forward kinematics: the tool pose ``T_base_tool``.
+        """Forward kinematics: the tool pose in the world frame, base and tool included.
+
+        ``T_world_tool(q) = base · T_01(q1) ⋯ T_{n-1,n}(qn) · tool``, where ``base`` is
+        ``T_world_base`` and ``tool`` is ``T_flange_tool``. The *world* frame (also called the
+        base-reference frame) is the frame in which ``base`` places the robot; it is the frame
+        of every Cartesian quantity of the library (``T_base_tool``, ``p_base_tcp``, Jacobian
+        rows, IK targets, gravity). With ``base`` the identity it is the first joint's DH frame.
 
         Args:
             q: Joint positions, ``(..., dof)``, rad or m.
 
         Returns:
-            ``(..., 4, 4)`` homogeneous transforms (m).
+            ``(..., 4, 4)`` homogeneous transforms ``T_world_tool`` (m).
         """
         from armtraj.robot import kinematics
 
@@ -557,26 +616,92 @@ class Robot:
         return max(total + float(np.linalg.norm(self.tool[:3, 3])), 1e-9)
 
     # ------------------------------------------------------------------ inverse kinematics
-    def ik_all(self, T: ArrayLike, **options: Any) -> Any:
-        """Every inverse-kinematics solution of a tool pose; see :func:`armtraj.robot.ik.ik_all`."""
-        from armtraj.robot import ik
+    def ik_all(
+        self,
+        T: ArrayLike,
+        *,
+        q_seed: ArrayLike | None = None,
+        families: Sequence[ClosedFormFamily] | None = None,
+    ) -> IKSolutions:
+        """Every inverse-kinematics solution of a tool pose; see :func:`armtraj.robot.ik.ik_all`.
 
-        return ik.ik_all(self, T, **options)
+        Args:
+            T: ``(4, 4)`` tool pose in the world frame (that of :meth:`fk`), m.
+            q_seed: ``(dof,)`` seed for a free joint at a singularity, rad or m.
+            families: Closed-form families to try; default the registry's.
 
-    def ik(self, T: ArrayLike, q_near: ArrayLike, **options: Any) -> FloatArray:
-        """The IK solution nearest ``q_near`` within limits; see :func:`armtraj.robot.ik.ik`."""
-        from armtraj.robot import ik
+        Returns:
+            The solutions, their labels, limit and singularity flags.
+        """
+        from armtraj.robot.ik import ik_all
 
-        return ik.ik(self, T, q_near, **options)
+        return ik_all(self, T, q_seed=q_seed, families=families)
+
+    def ik(
+        self,
+        T: ArrayLike,
+        q_near: ArrayLike,
+        *,
+        require_unique: bool = False,
+        tol: float = IK_POS_TOL,
+        rot_tol: float = IK_ROT_TOL,
+        max_iter: int = 100,
+        families: Sequence[ClosedFormFamily] | None = None,
+    ) -> FloatArray:
+        """The IK solution nearest ``q_near`` within limits; see :func:`armtraj.robot.ik.ik`.
+
+        Args:
+            T: ``(4, 4)`` or ``(N, 4, 4)`` tool poses in the world frame (that of :meth:`fk`),
+                m; a batch is solved continuously.
+            q_near: ``(dof,)`` reference configuration, rad or m.
+            require_unique: Raise :class:`~armtraj.errors.SingularityError` on a singular
+                solution.
+            tol: Position tolerance of the numerical solver, m.
+            rot_tol: Orientation tolerance of the numerical solver, rad.
+            max_iter: Iteration limit of the numerical solver per start.
+            families: Closed-form families to try; default the registry's.
+
+        Returns:
+            ``(dof,)`` or ``(N, dof)`` joint positions, rad or m.
+        """
+        from armtraj.robot.ik import ik
+
+        return ik(
+            self,
+            T,
+            q_near,
+            require_unique=require_unique,
+            tol=tol,
+            rot_tol=rot_tol,
+            max_iter=max_iter,
+            families=families,
+        )
 
     # ------------------------------------------------------------------ dynamics
     def inverse_dynamics(
-        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, **kw: Any
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        qdd: ArrayLike,
+        *,
+        gravity: bool = True,
+        friction: bool = True,
     ) -> FloatArray:
-        """Joint torques; see :func:`armtraj.robot.dynamics.inverse_dynamics`."""
+        """Joint torques; see :func:`armtraj.robot.dynamics.inverse_dynamics`.
+
+        Args:
+            q: Joint positions, ``(..., dof)``, rad or m.
+            qd: Joint velocities, ``(..., dof)``, rad/s or m/s.
+            qdd: Joint accelerations, ``(..., dof)``, rad/s² or m/s².
+            gravity: Include gravity.
+            friction: Include viscous and Coulomb friction.
+
+        Returns:
+            ``(..., dof)`` joint torques, N·m (N for prismatic joints).
+        """
         from armtraj.robot import dynamics
 
-        return dynamics.inverse_dynamics(self, q, qd, qdd, **kw)
+        return dynamics.inverse_dynamics(self, q, qd, qdd, gravity=gravity, friction=friction)
 
     def mass_matrix(self, q: ArrayLike) -> FloatArray:
         """Joint-space mass matrix; see :func:`armtraj.robot.dynamics.mass_matrix`."""
@@ -604,14 +729,33 @@ def robot_from_dh(
     name: str,
     table: Sequence[Sequence[float]],
     *,
-    modified: bool = False,
+    convention: DHConvention = DHConvention.STANDARD,
     **kwargs: Any,
 ) -> Robot:
-    """Build a revolute robot from a DH table of rows ``[a, alpha, d, theta_offset]``."""
+    """Build a revolute robot from a DH table.
+
+    Args:
+        name: Robot name.
+        table: ``(dof, 4)`` rows ``[a, alpha, d, theta_offset]``, m and rad.
+        convention: Standard (Corke) or modified (Craig) DH.
+        **kwargs: Other :class:`Robot` fields (``base``, ``tool``, ``links``, ...).
+
+    Returns:
+        The robot; its ``dh`` is the table.
+
+    Raises:
+        ArmtrajError: The table is not ``(dof, 4)`` and finite.
+    """
+    arr = np.asarray(table, dtype=float)
+    if arr.ndim != 2 or arr.shape[1] != 4 or arr.shape[0] == 0 or not np.all(np.isfinite(arr)):
+        raise ArmtrajError(
+            f"robot {name}: a DH table must be finite rows [a, alpha, d, theta], got shape "
+            f"{arr.shape}",
+            field="table",
+            value=arr.shape,
+        )
     joints = tuple(
-        dh_joint(a, alpha, d, th, modified=modified, name=f"j{i + 1}")
-        for i, (a, alpha, d, th) in enumerate(table)
+        dh_joint(a, alpha, d, th, convention=convention, name=f"j{i + 1}")
+        for i, (a, alpha, d, th) in enumerate(arr)
     )
-    return Robot(
-        name=name, joints=joints, dh=np.asarray(table, float), dh_modified=modified, **kwargs
-    )
+    return Robot(name=name, joints=joints, dh=arr, dh_convention=convention, **kwargs)

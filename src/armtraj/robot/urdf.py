@@ -46,7 +46,16 @@ import numpy as np
 
 from armtraj._typing import FloatArray
 from armtraj.errors import ArmtrajError
-from armtraj.robot.model import Drive, Joint, JointKind, LinkInertia, Payload, Robot, dh_joint
+from armtraj.robot.model import (
+    DHConvention,
+    Drive,
+    Joint,
+    JointKind,
+    LinkInertia,
+    Payload,
+    Robot,
+    dh_joint,
+)
 from armtraj.spatial import matrix_to_rpy, rpy_to_matrix, so3_exp
 from armtraj.spatial.transform import _invert, _make
 
@@ -425,11 +434,13 @@ def _read_extension(root: ET.Element, label: str) -> dict[str, Any]:
             _floats(r.get("a_alpha_d_theta"), 4, "armtraj.dh.row", (0.0,) * 4)
             for r in dh.findall("row")
         ]
-        out["dh"] = (conv == "modified_dh", np.array(rows))
+        out["dh"] = (DHConvention(conv), np.array(rows))
     return out
 
 
-def _rebuild_from_dh(robot: Robot, modified: bool, rows: FloatArray, label: str) -> Robot:
+def _rebuild_from_dh(
+    robot: Robot, convention: DHConvention, rows: FloatArray, label: str
+) -> Robot:
     """The same robot expressed through its DH table (link frames after ``T_post``).
 
     Each URDF joint origin must equal ``T_post_{i-1} T_pre_i Motion(offset_i)`` of the DH joint
@@ -449,7 +460,7 @@ def _rebuild_from_dh(robot: Robot, modified: bool, rows: FloatArray, label: str)
             alpha,
             d,
             theta,
-            modified=modified,
+            convention=convention,
             kind=uj.kind,
             name=uj.name,
             lower=uj.lower,
@@ -493,7 +504,7 @@ def _rebuild_from_dh(robot: Robot, modified: bool, rows: FloatArray, label: str)
         payload=payload,
         tool=_invert(prev_post) @ robot.tool,
         dh=rows,
-        dh_modified=modified,
+        dh_convention=convention,
     )
 
 
@@ -710,7 +721,7 @@ def robot_to_urdf(robot: Robot) -> str:
         )
     if robot.dh is not None:
         dh = ET.SubElement(
-            ext, "dh", convention="modified_dh" if robot.dh_modified else "standard_dh"
+            ext, "dh", convention=robot.dh_convention.value
         )
         for row in np.asarray(robot.dh):
             ET.SubElement(dh, "row", a_alpha_d_theta=_vec(row))

@@ -1,8 +1,8 @@
 """Compiled closed-form IK of PUMA-type arms, one pose after another.
 
-The same equations as the NumPy reference ``armtraj.robot.ik._closed_form_numpy`` (tests
-compare the two), written per pose so the eight branches cost well under a microsecond. See the
-:mod:`armtraj.robot.ik` module docstring for the geometry, the branch order and the labels.
+The same equations as the NumPy reference :func:`armtraj.robot.ik.puma.closed_form_numpy`
+(tests compare the two), written per pose so the eight branches cost well under a microsecond.
+See :mod:`armtraj.robot.ik.puma` for the geometry, the branch order and the labels.
 
 The parameter vector ``par`` (built by :func:`pack`) holds, in order: ``d1, σ1, D = d2 + d3,
 a2, l3, φ, σ3, σ4, σ5, κ, d6, cos α6, sin α6, R_in, R_out, θ-offsets (6), pos_tol,
@@ -20,7 +20,7 @@ import numpy as np
 from armtraj._typing import FloatArray
 
 if TYPE_CHECKING:  # pragma: no cover
-    from armtraj.robot.ik import PumaGeometry
+    from armtraj.robot.ik.puma import PumaGeometry
 
 __all__ = ["closed_form_kernel", "pack"]
 
@@ -245,68 +245,3 @@ def closed_form_kernel(
                     sing[i, b] = is_sing
                     slope[i, b] = sl
                     b += 1
-
-
-@numba.njit(cache=True)
-def wrap_limits_kernel(
-    q: FloatArray, ref: FloatArray, lo: FloatArray, hi: FloatArray, rev: np.ndarray, tol: float,
-    out: FloatArray, inside: np.ndarray,
-) -> None:  # pragma: no cover - compiled; tested against ik.wrap_into_limits_reference
-    """Shift revolute joints by 2π k into ``[lo - tol, hi + tol]``, nearest ``ref``.
-
-    Args:
-        q: ``(M, dof)`` joint positions.
-        ref: ``(M, dof)`` reference positions.
-        lo: ``(dof,)`` lower limits.
-        hi: ``(dof,)`` upper limits.
-        rev: ``(dof,)`` revolute mask.
-        tol: Limit margin.
-        out: ``(M, dof)`` out: shifted positions.
-        inside: ``(M, dof)`` out: whether each lies inside its limits.
-    """
-    two_pi = 2.0 * math.pi
-    m, dof = q.shape
-    for i in range(m):
-        for j in range(dof):
-            x = q[i, j]
-            if rev[j]:
-                k = math.floor((ref[i, j] - x) / two_pi + 0.5)
-                if math.isfinite(lo[j]):
-                    k_lo = math.ceil((lo[j] - tol - x) / two_pi)
-                else:
-                    k_lo = -math.inf
-                if math.isfinite(hi[j]):
-                    k_hi = math.floor((hi[j] + tol - x) / two_pi)
-                else:
-                    k_hi = math.inf
-                if k_lo <= k_hi:
-                    k = min(max(k, k_lo), k_hi)
-                x = x + two_pi * k
-            out[i, j] = x
-            inside[i, j] = (x >= lo[j] - tol) and (x <= hi[j] + tol)
-
-
-@numba.njit(cache=True)
-def pose_check_kernel(T: FloatArray) -> tuple[bool, float, float]:  # pragma: no cover
-    """``(all finite, max |R Rᵀ - I|, min det R)`` over poses ``T (N, 4, 4)``."""
-    finite = True
-    worst = 0.0
-    det_min = math.inf
-    for n in range(T.shape[0]):
-        for r in range(4):
-            for c in range(4):
-                if not math.isfinite(T[n, r, c]):
-                    finite = False
-        if not finite:
-            return False, math.inf, -math.inf
-        for r in range(3):
-            for c in range(3):
-                s = T[n, r, 0] * T[n, c, 0] + T[n, r, 1] * T[n, c, 1] + T[n, r, 2] * T[n, c, 2]
-                worst = max(worst, abs(s - (1.0 if r == c else 0.0)))
-        d = (
-            T[n, 0, 0] * (T[n, 1, 1] * T[n, 2, 2] - T[n, 1, 2] * T[n, 2, 1])
-            - T[n, 0, 1] * (T[n, 1, 0] * T[n, 2, 2] - T[n, 1, 2] * T[n, 2, 0])
-            + T[n, 0, 2] * (T[n, 1, 0] * T[n, 2, 1] - T[n, 1, 1] * T[n, 2, 0])
-        )
-        det_min = min(det_min, d)
-    return finite, worst, det_min

@@ -1,0 +1,135 @@
+"""Pose validation and 2π wrapping into the joint limits, shared by every IK solver."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from armtraj._typing import ArrayLike, FloatArray
+from armtraj.errors import ArmtrajError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from armtraj.robot.model import Robot
+
+__all__ = [
+    "LIMIT_TOL",
+    "TWO_PI",
+    "check_poses",
+    "wrap_into_limits",
+    "wrap_into_limits_reference",
+    "wrap_pi",
+]
+
+TWO_PI = 2.0 * math.pi
+#: Margin by which a wrapped joint value may pass a limit and still count as inside (rad or m).
+LIMIT_TOL = 1e-9
+
+
+def check_poses(T: ArrayLike, what: str = "T") -> FloatArray:
+    """``T`` as a C-contiguous float array of poses, or raise.
+
+    Args:
+        T: ``(4, 4)`` or ``(..., 4, 4)`` homogeneous transforms, m.
+        what: The argument's name in messages.
+
+    Returns:
+        The poses, same shape.
+
+    Raises:
+        ArmtrajError: Wrong shape, not finite, or a rotation block that is not a proper rotation
+            (orthogonality error above 1e-6 or a negative determinant).
+    """
+    from armtraj.robot.ik._poses_nb import pose_check_kernel
+
+    arr = np.asarray(T, dtype=float)
+    if arr.ndim < 2 or arr.shape[-2:] != (4, 4):
+        raise ArmtrajError(
+            f"ik: {what} must be a (4, 4) pose or an (N, 4, 4) batch, got shape {arr.shape}",
+            field=what,
+            value=arr.shape,
+        )
+    arr = np.ascontiguousarray(arr)
+    finite, err, det_min = pose_check_kernel(arr.reshape(-1, 4, 4))
+    if not finite:
+        raise ArmtrajError(f"ik: {what} must be finite", field=what)
+    if err > 1e-6 or det_min < 0:
+        raise ArmtrajError(
+            f"ik: {what} has a rotation block that is not a proper rotation "
+            f"(orthogonality error {err:.3g}, determinant {det_min:.3g})",
+            field=what,
+        )
+    return arr
+
+
+def wrap_pi(x: FloatArray) -> FloatArray:
+    """Angles wrapped into ``(-π, π]``, same shape, rad."""
+    return x - TWO_PI * np.ceil((x - math.pi) / TWO_PI)
+
+
+def wrap_into_limits(
+    robot: Robot, q: FloatArray, ref: ArrayLike | None = None
+) -> tuple[FloatArray, np.ndarray]:
+    """Shift revolute joints by multiples of 2π into the limits, nearest to ``ref``.
+
+    Args:
+        robot: The robot.
+        q: ``(..., dof)`` joint positions, rad or m.
+        ref: ``(..., dof)`` reference positions (broadcast); default 0. Among the in-limit
+            shifts the one nearest ``ref`` is taken; where no shift is inside, the shift nearest
+            ``ref``.
+
+    Returns:
+        ``(q_wrapped (..., dof), inside (..., dof) bool)``.
+    """
+    from armtraj.robot.ik._poses_nb import wrap_limits_kernel
+
+    qa = np.ascontiguousarray(q, dtype=float)
+    flat = qa.reshape(-1, robot.dof)
+    if ref is None:
+        r = np.zeros_like(flat)
+    else:
+        r = np.ascontiguousarray(np.broadcast_to(np.asarray(ref, float), qa.shape)).reshape(
+            flat.shape
+        )
+    out = np.empty_like(flat)
+    inside = np.empty(flat.shape, dtype=np.bool_)
+    wrap_limits_kernel(
+        flat, r, robot.q_lower, robot.q_upper, robot.is_revolute, LIMIT_TOL, out, inside
+    )
+    return out.reshape(qa.shape), inside.reshape(qa.shape)
+
+
+def wrap_into_limits_reference(
+    robot: Robot, q: FloatArray, ref: ArrayLike | None = None
+) -> tuple[FloatArray, np.ndarray]:
+    """NumPy reference of :func:`wrap_into_limits` (same arguments and results).
+
+    Args:
+        robot: The robot.
+        q: ``(..., dof)`` joint positions, rad or m.
+        ref: ``(..., dof)`` reference positions (broadcast); default 0. Among the in-limit
+            shifts the one nearest ``ref`` is taken; where no shift is inside, the shift nearest
+            ``ref``.
+
+    Returns:
+        ``(q_wrapped (..., dof), inside (..., dof) bool)``.
+    """
+    q = np.asarray(q, dtype=float)
+    r = np.zeros_like(q) if ref is None else np.broadcast_to(np.asarray(ref, float), q.shape)
+    lo, hi, rev = robot.q_lower, robot.q_upper, robot.is_revolute
+    with np.errstate(invalid="ignore"):
+        k_lo = np.ceil((lo - LIMIT_TOL - q) / TWO_PI)
+        k_hi = np.floor((hi + LIMIT_TOL - q) / TWO_PI)
+    k0 = np.round((r - q) / TWO_PI)
+    has = k_lo <= k_hi
+    k = np.where(
+        has,
+        np.clip(k0, np.where(np.isfinite(k_lo), k_lo, k0), np.where(np.isfinite(k_hi), k_hi, k0)),
+        k0,
+    )
+    k = np.where(rev, k, 0.0)
+    out = q + TWO_PI * k
+    inside = (out >= lo - LIMIT_TOL) & (out <= hi + LIMIT_TOL)
+    return out, inside
