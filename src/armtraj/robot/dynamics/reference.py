@@ -3,8 +3,8 @@
 Every function is batched over leading axes like :meth:`Robot.fk`: ``q`` of shape
 ``(..., dof)`` gives torques of shape ``(..., dof)``. Python loops run over links only; the
 samples are vectorised with NumPy. This module is the plain reference implementation;
-:class:`armtraj.robot.dynamics.CompiledDynamics` (Numba, one state at a time) is checked against
-it in the tests.
+:class:`armtraj.robot.dynamics.compiled.CompiledDynamics` (Numba, one state at a time) is checked
+against it in the tests; the payload regressor is in :mod:`armtraj.robot.dynamics.regressor`.
 
 Formulation
 -----------
@@ -51,35 +51,39 @@ import numpy as np
 
 from armtraj._typing import ArrayLike, FloatArray
 from armtraj.errors import ArmtrajError
-from armtraj.robot.model import JointKind, LinkInertia
+from armtraj.robot.model import LinkInertia
 
 if TYPE_CHECKING:  # pragma: no cover
     from armtraj.robot.model import Robot
 
 __all__ = [
-    "CompiledDynamics",
+    "LinkFrames",
     "PathTorqueCoefficients",
+    "SpatialInertia",
     "coriolis",
     "coriolis_vector",
+    "cross3",
+    "drive_arrays",
+    "flat_states",
     "friction_torque",
+    "gravity_accel",
     "gravity_torque",
-    "inertia_parameters",
     "inverse_dynamics",
     "kinetic_energy",
+    "link_frames",
     "mass_matrix",
+    "motion_cross",
     "path_torque_coefficients",
-    "payload_regressor",
+    "ref_force",
+    "ref_motion",
     "rnea",
     "slotine_li_torque",
 ]
 
-#: Number of inertial parameters of one rigid body, ``[m, m cx, m cy, m cz, Ixx, Iyy, Izz, Ixy,
-#: Iyz, Ixz]``.
-N_INERTIAL_PARAMETERS = 10
 
 
 # ---------------------------------------------------------------------------- spatial helpers
-def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
+def cross3(a: FloatArray, b: FloatArray) -> FloatArray:
     """Batched 3-vector cross product along the last axis (faster than np.cross for small n)."""
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
@@ -95,11 +99,11 @@ def _skew(w: FloatArray) -> FloatArray:
     return out
 
 
-def _crm(v: FloatArray, m: FloatArray) -> FloatArray:
+def motion_cross(v: FloatArray, m: FloatArray) -> FloatArray:
     """Spatial motion cross product ``v ×ₘ m``, both ``(..., 6)`` ``[ang; lin]``."""
     w, u = v[..., :3], v[..., 3:]
     return np.concatenate(
-        (_cross(w, m[..., :3]), _cross(w, m[..., 3:]) + _cross(u, m[..., :3])), -1
+        (cross3(w, m[..., :3]), cross3(w, m[..., 3:]) + cross3(u, m[..., :3])), -1
     )
 
 
@@ -107,11 +111,11 @@ def _crf(v: FloatArray, f: FloatArray) -> FloatArray:
     """Spatial force cross product ``v ×_f f``, ``(..., 6)`` each."""
     w, u = v[..., :3], v[..., 3:]
     return np.concatenate(
-        (_cross(w, f[..., :3]) + _cross(u, f[..., 3:]), _cross(w, f[..., 3:])), -1
+        (cross3(w, f[..., :3]) + cross3(u, f[..., 3:]), cross3(w, f[..., 3:])), -1
     )
 
 
-class _Inertia(NamedTuple):
+class SpatialInertia(NamedTuple):
     """Spatial inertias about the frame origin.
 
     Fields: mass ``(...,)``, first moment ``h = m c`` ``(..., 3)``, and the rotational inertia
@@ -125,8 +129,8 @@ class _Inertia(NamedTuple):
     def apply(self, x: FloatArray) -> FloatArray:
         """``I x`` for motion vectors ``x`` ``(..., 6)`` -> force vectors ``(..., 6)``."""
         w, u = x[..., :3], x[..., 3:]
-        lin = self.m[..., None] * u + _cross(w, self.h)
-        ang = np.einsum("...ab,...b->...a", self.J, w) + _cross(self.h, u)
+        lin = self.m[..., None] * u + cross3(w, self.h)
+        ang = np.einsum("...ab,...b->...a", self.J, w) + cross3(self.h, u)
         return np.concatenate((ang, lin), axis=-1)
 
     def matrix(self) -> FloatArray:
@@ -140,7 +144,7 @@ class _Inertia(NamedTuple):
         return out
 
 
-def _body_inertia(body: LinkInertia, frame: FloatArray) -> _Inertia:
+def _body_inertia(body: LinkInertia, frame: FloatArray) -> SpatialInertia:
     """A body's spatial inertia about the base origin, given its frame ``(M, 4, 4)``."""
     R, o = frame[:, :3, :3], frame[:, :3, 3]
     m = float(body.mass)
@@ -148,37 +152,36 @@ def _body_inertia(body: LinkInertia, frame: FloatArray) -> _Inertia:
     Ic = np.einsum("nab,bc,ndc->nad", R, np.asarray(body.inertia), R)
     cc = np.einsum("na,na->n", c, c)
     J = Ic + m * (cc[:, None, None] * np.eye(3) - c[:, :, None] * c[:, None, :])
-    return _Inertia(np.full(frame.shape[0], m), m * c, J)
+    return SpatialInertia(np.full(frame.shape[0], m), m * c, J)
 
 
-class _Chain(NamedTuple):
+class LinkFrames(NamedTuple):
     """Kinematic quantities of a batch of configurations, flattened to ``M`` samples."""
 
     frames: FloatArray  # (M, dof + 2, 4, 4)
     S: FloatArray  # (M, dof, 6) motion subspaces in base coordinates
-    inertia: tuple[_Inertia, ...]  # per link, payload merged into the last one
+    inertia: tuple[SpatialInertia, ...]  # per link, payload merged into the last one
 
 
-def _chain(robot: Robot, q: FloatArray, *, payload: bool = True) -> _Chain:
+def link_frames(robot: Robot, q: FloatArray, *, payload: bool = True) -> LinkFrames:
     """Frames, joint motion subspaces and link inertias for ``q`` ``(M, dof)``."""
     frames = robot.fk_all(q)
     n = robot.dof
-    pres = np.array([j.T_pre for j in robot.joints])  # (dof, 4, 4)
-    axes = np.array([j.axis for j in robot.joints])  # (dof, 3)
+    pres, axes = robot.chain.T_pre, robot.chain.axes  # (dof, 4, 4), (dof, 3)
     Jf = np.einsum("nkab,kbc->nkac", frames[:, :n], pres)
     z = np.einsum("nkab,kb->nka", Jf[..., :3, :3], axes)
     p = Jf[..., :3, 3]
     rev = robot.is_revolute[None, :, None]
-    S = np.concatenate((np.where(rev, z, 0.0), np.where(rev, _cross(p, z), z)), axis=-1)
+    S = np.concatenate((np.where(rev, z, 0.0), np.where(rev, cross3(p, z), z)), axis=-1)
     inertia = [_body_inertia(link, frames[:, i + 1]) for i, link in enumerate(robot.links)]
     if payload and robot.payload is not None:
         pl = _body_inertia(robot.payload, frames[:, n])
         last = inertia[-1]
-        inertia[-1] = _Inertia(last.m + pl.m, last.h + pl.h, last.J + pl.J)
-    return _Chain(frames, S, tuple(inertia))
+        inertia[-1] = SpatialInertia(last.m + pl.m, last.h + pl.h, last.J + pl.J)
+    return LinkFrames(frames, S, tuple(inertia))
 
 
-def _gravity_accel(robot: Robot, M: int, gravity: bool) -> FloatArray:
+def gravity_accel(robot: Robot, M: int, gravity: bool) -> FloatArray:
     """Base spatial acceleration ``[0; -g]`` (or zero), ``(M, 6)``."""
     a0 = np.zeros((M, 6))
     if gravity:
@@ -205,8 +208,8 @@ def _project(S: FloatArray, f: FloatArray) -> FloatArray:
     return tau
 
 
-def _ref_motion(
-    ch: _Chain, qd: FloatArray, qr: FloatArray, qdd: FloatArray, a0: FloatArray
+def ref_motion(
+    ch: LinkFrames, qd: FloatArray, qr: FloatArray, qdd: FloatArray, a0: FloatArray
 ) -> list[tuple[FloatArray, FloatArray, FloatArray]]:
     """Outward pass with a reference velocity: each link's ``(v, v_r, a_r)``, ``(M, 6)`` each.
 
@@ -222,13 +225,13 @@ def _ref_motion(
         Si = ch.S[:, i]
         v = v + Si * qd[:, i, None]
         vr = vr + Si * qr[:, i, None]
-        a = a + Si * qdd[:, i, None] + _crm(v, Si) * qr[:, i, None]
+        a = a + Si * qdd[:, i, None] + motion_cross(v, Si) * qr[:, i, None]
         out.append((v, vr, a))
     return out
 
 
-def _ref_force(
-    I: _Inertia, v: FloatArray, vr: FloatArray, a: FloatArray, vxvr: FloatArray
+def ref_force(
+    I: SpatialInertia, v: FloatArray, vr: FloatArray, a: FloatArray, vxvr: FloatArray
 ) -> FloatArray:
     """``I a_r + ½ (v ×_f I v_r + v_r ×_f I v − I (v ×ₘ v_r))``, ``(..., 6)``.
 
@@ -239,7 +242,7 @@ def _ref_force(
 
 
 # ---------------------------------------------------------------------------- input handling
-def _states(
+def flat_states(
     robot: Robot, *arrays: tuple[ArrayLike, str]
 ) -> tuple[tuple[int, ...], list[FloatArray]]:
     """Validate, broadcast and flatten joint-space arrays to ``(M, dof)``."""
@@ -257,7 +260,7 @@ def _states(
     return lead, flat
 
 
-def _drive_arrays(robot: Robot) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+def drive_arrays(robot: Robot) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """Joint-side armature, damping, Coulomb (positive) and Coulomb (negative), each (dof,)."""
     arm = np.array([d.armature for d in robot.drives])
     damp = np.array([d.damping for d in robot.drives])
@@ -268,17 +271,17 @@ def _drive_arrays(robot: Robot) -> tuple[FloatArray, FloatArray, FloatArray, Flo
 
 # ---------------------------------------------------------------------------- RNEA
 def _rnea_flat(
-    robot: Robot, ch: _Chain, qd: FloatArray, qdd: FloatArray, gravity: bool
+    robot: Robot, ch: LinkFrames, qd: FloatArray, qdd: FloatArray, gravity: bool
 ) -> FloatArray:
     M, n = qd.shape
     v = np.zeros((M, 6))
-    a = _gravity_accel(robot, M, gravity)
+    a = gravity_accel(robot, M, gravity)
     f = np.empty((M, n, 6))
     for i in range(n):
         Si = ch.S[:, i]
         vj = Si * qd[:, i, None]
         v = v + vj
-        a = a + Si * qdd[:, i, None] + _crm(v, vj)
+        a = a + Si * qdd[:, i, None] + motion_cross(v, vj)
         I = ch.inertia[i]
         f[:, i] = I.apply(a) + _crf(v, I.apply(v))
     return _project(ch.S, f)
@@ -309,8 +312,8 @@ def rnea(
     Raises:
         ArmtrajError: An array has the wrong shape or is not finite.
     """
-    lead, (qf, qdf, qddf) = _states(robot, (q, "q"), (qd, "qd"), (qdd, "qdd"))
-    ch = _chain(robot, qf, payload=payload)
+    lead, (qf, qdf, qddf) = flat_states(robot, (q, "q"), (qd, "qd"), (qdd, "qdd"))
+    ch = link_frames(robot, qf, payload=payload)
     return _rnea_flat(robot, ch, qdf, qddf, gravity).reshape(*lead, robot.dof)
 
 
@@ -331,7 +334,7 @@ def friction_torque(
         supply to overcome friction.
     """
     qda = robot.check_q(qd, "qd")
-    _, damp, cp, cn = _drive_arrays(robot)
+    _, damp, cp, cn = drive_arrays(robot)
     out = np.zeros_like(qda)
     if viscous:
         out = out + damp * qda
@@ -368,9 +371,9 @@ def inverse_dynamics(
     Raises:
         ArmtrajError: An array has the wrong shape or is not finite.
     """
-    lead, (qf, qdf, qddf) = _states(robot, (q, "q"), (qd, "qd"), (qdd, "qdd"))
-    ch = _chain(robot, qf)
-    arm, _, _, _ = _drive_arrays(robot)
+    lead, (qf, qdf, qddf) = flat_states(robot, (q, "q"), (qd, "qd"), (qdd, "qdd"))
+    ch = link_frames(robot, qf)
+    arm, _, _, _ = drive_arrays(robot)
     tau = _rnea_flat(robot, ch, qdf, qddf, gravity) + arm * qddf
     if friction:
         tau = tau + friction_torque(robot, qdf)
@@ -394,18 +397,18 @@ def gravity_torque(robot: Robot, q: ArrayLike) -> FloatArray:
 
 def coriolis_vector(robot: Robot, q: ArrayLike, qd: ArrayLike) -> FloatArray:
     """Coriolis and centripetal torque ``C(q, qd) qd``, ``(..., dof)`` N·m."""
-    lead, (qf, qdf) = _states(robot, (q, "q"), (qd, "qd"))
-    ch = _chain(robot, qf)
+    lead, (qf, qdf) = flat_states(robot, (q, "q"), (qd, "qd"))
+    ch = link_frames(robot, qf)
     return _rnea_flat(robot, ch, qdf, np.zeros_like(qdf), False).reshape(*lead, robot.dof)
 
 
 # ---------------------------------------------------------------------------- CRBA, Coriolis
-def _composite(ch: _Chain) -> list[_Inertia]:
+def _composite(ch: LinkFrames) -> list[SpatialInertia]:
     """Composite inertias ``Ic_i = sum_{k >= i} I_k`` (base coordinates, so a plain sum)."""
-    out: list[_Inertia] = []
+    out: list[SpatialInertia] = []
     acc = None
     for I in reversed(ch.inertia):
-        acc = I if acc is None else _Inertia(acc.m + I.m, acc.h + I.h, acc.J + I.J)
+        acc = I if acc is None else SpatialInertia(acc.m + I.m, acc.h + I.h, acc.J + I.J)
         out.append(acc)
     return out[::-1]
 
@@ -427,7 +430,7 @@ def mass_matrix(robot: Robot, q: ArrayLike, *, armature: bool = True) -> FloatAr
     qa = robot.check_q(q, "q")
     lead = qa.shape[:-1]
     qf = qa.reshape(-1, robot.dof)
-    ch = _chain(robot, qf)
+    ch = link_frames(robot, qf)
     n = robot.dof
     Mq = np.empty((qf.shape[0], n, n))
     for i, Ic in enumerate(_composite(ch)):
@@ -436,7 +439,7 @@ def mass_matrix(robot: Robot, q: ArrayLike, *, armature: bool = True) -> FloatAr
         Mq[:, i, : i + 1] = col
         Mq[:, : i + 1, i] = col
     if armature:
-        arm, _, _, _ = _drive_arrays(robot)
+        arm, _, _, _ = drive_arrays(robot)
         Mq = Mq + np.diag(arm)
     return Mq.reshape(*lead, n, n)
 
@@ -478,8 +481,8 @@ def coriolis(robot: Robot, q: ArrayLike, qd: ArrayLike) -> FloatArray:
     Returns:
         ``(..., dof, dof)``, N·m·s/rad.
     """
-    lead, (qf, qdf) = _states(robot, (q, "q"), (qd, "qd"))
-    ch = _chain(robot, qf)
+    lead, (qf, qdf) = flat_states(robot, (q, "q"), (qd, "qd"))
+    ch = link_frames(robot, qf)
     Mn, n = qdf.shape
     # body velocities v_k and the columns of J̇: Ṡ_j = v_j ×ₘ S_j
     v = np.zeros((Mn, 6))
@@ -488,7 +491,7 @@ def coriolis(robot: Robot, q: ArrayLike, qd: ArrayLike) -> FloatArray:
     Bmat = np.empty((Mn, n, 6, 6))
     for k in range(n):
         v = v + ch.S[:, k] * qdf[:, k, None]
-        Sd[:, k] = _crm(v, ch.S[:, k])
+        Sd[:, k] = motion_cross(v, ch.S[:, k])
         I6 = ch.inertia[k].matrix()
         crm = _crm_matrix(v)
         crf = -np.swapaxes(crm, -1, -2)
@@ -534,17 +537,17 @@ def slotine_li_torque(
     Returns:
         ``(..., dof)`` N·m.
     """
-    lead, (qf, qdf, qrf, qddf) = _states(
+    lead, (qf, qdf, qrf, qddf) = flat_states(
         robot, (q, "q"), (qd, "qd"), (qd_ref, "qd_ref"), (qdd_ref, "qdd_ref")
     )
-    ch = _chain(robot, qf)
+    ch = link_frames(robot, qf)
     Mn, n = qdf.shape
     f = np.empty((Mn, n, 6))
-    motion = _ref_motion(ch, qdf, qrf, qddf, _gravity_accel(robot, Mn, gravity))
+    motion = ref_motion(ch, qdf, qrf, qddf, gravity_accel(robot, Mn, gravity))
     for i, (v, vr, a) in enumerate(motion):
-        f[:, i] = _ref_force(ch.inertia[i], v, vr, a, _crm(v, vr))
+        f[:, i] = ref_force(ch.inertia[i], v, vr, a, motion_cross(v, vr))
     tau = _project(ch.S, f)
-    arm, _, _, _ = _drive_arrays(robot)
+    arm, _, _, _ = drive_arrays(robot)
     return (tau + arm * qddf).reshape(*lead, n)
 
 
@@ -598,9 +601,9 @@ def path_torque_coefficients(
     Returns:
         :class:`PathTorqueCoefficients` ``(a, b, c, d)``, each the shape of ``q``.
     """
-    lead, (qf, dqf, ddqf) = _states(robot, (q, "q"), (dq, "dq"), (ddq, "ddq"))
-    ch = _chain(robot, qf)
-    arm, damp, cp, cn = _drive_arrays(robot)
+    lead, (qf, dqf, ddqf) = flat_states(robot, (q, "q"), (dq, "dq"), (ddq, "ddq"))
+    ch = link_frames(robot, qf)
+    arm, damp, cp, cn = drive_arrays(robot)
     zero = np.zeros_like(qf)
     a = _rnea_flat(robot, ch, zero, dqf, False) + arm * dqf
     b = _rnea_flat(robot, ch, dqf, ddqf, False) + arm * ddqf
@@ -613,273 +616,3 @@ def path_torque_coefficients(
     return PathTorqueCoefficients(
         a.reshape(shape), b.reshape(shape), c.reshape(shape), d.reshape(shape)
     )
-
-
-# ---------------------------------------------------------------------------- payload regressor
-def inertia_parameters(body: LinkInertia | None) -> FloatArray:
-    """The 10 inertial parameters ``π`` of a body about its frame's origin.
-
-    Args:
-        body: A :class:`~armtraj.robot.model.Payload` (or any :class:`LinkInertia`), or ``None``
-            (all zeros).
-
-    Returns:
-        ``(10,)``: ``[m, m cx, m cy, m cz, Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`` (kg, kg·m, kg·m²) where
-        ``I = Ic + m (|c|² 1 − c cᵀ)`` is the inertia tensor about the frame origin (parallel-axis
-        theorem) and ``Ixy`` etc. are its off-diagonal tensor elements.
-    """
-    if body is None:
-        return np.zeros(N_INERTIAL_PARAMETERS)
-    m = float(body.mass)
-    c = np.asarray(body.com)
-    J = np.asarray(body.inertia) + m * (float(c @ c) * np.eye(3) - np.outer(c, c))
-    return np.array(
-        [m, *(m * c), J[0, 0], J[1, 1], J[2, 2], J[0, 1], J[1, 2], J[0, 2]], dtype=float
-    )
-
-
-def _basis_inertias(M: int) -> list[_Inertia]:
-    """The spatial inertia of each unit inertial parameter, in flange coordinates."""
-    out = []
-    idx = {4: (0, 0), 5: (1, 1), 6: (2, 2), 7: (0, 1), 8: (1, 2), 9: (0, 2)}
-    for k in range(N_INERTIAL_PARAMETERS):
-        m = np.full(M, 1.0 if k == 0 else 0.0)
-        h = np.zeros((M, 3))
-        J = np.zeros((M, 3, 3))
-        if 1 <= k <= 3:
-            h[:, k - 1] = 1.0
-        elif k >= 4:
-            a, b = idx[k]
-            J[:, a, b] = 1.0
-            J[:, b, a] = 1.0
-        out.append(_Inertia(m, h, J))
-    return out
-
-
-def _to_frame(frame: FloatArray, x: FloatArray) -> FloatArray:
-    """Motion vectors at the base origin ``(M, ..., 6)`` in a frame's coordinates."""
-    R, o = frame[:, :3, :3], frame[:, :3, 3]
-    extra = x.ndim - 2
-    R_ = R.reshape(R.shape[0], *([1] * extra), 3, 3)
-    o_ = o.reshape(o.shape[0], *([1] * extra), 3)
-    w, u = x[..., :3], x[..., 3:]
-    w_f = np.einsum("...ba,...b->...a", R_, w)
-    u_f = np.einsum("...ba,...b->...a", R_, u + _cross(w, o_))
-    return np.concatenate((w_f, u_f), axis=-1)
-
-
-def payload_regressor(
-    robot: Robot,
-    q: ArrayLike,
-    qd: ArrayLike,
-    qdd: ArrayLike,
-    *,
-    qd_ref: ArrayLike | None = None,
-    gravity: bool = True,
-) -> FloatArray:
-    """Regressor of the payload's joint torque, linear in its inertial parameters.
-
-    ``tau_payload = Y @ π`` with ``π`` from :func:`inertia_parameters` (about the flange origin,
-    flange axes). Without ``qd_ref``, ``Y π`` equals ``rnea`` with the payload minus ``rnea``
-    without it: ``M_p(q) qdd + C_p(q, qd) qd + g_p(q)``. With ``qd_ref`` (Slotine and Li's
-    reference velocity) it is ``M_p(q) qdd + C_p(q, qd) qd_ref + g_p(q)`` with the Christoffel
-    ``C_p`` (so an adaptive law built on it keeps ``Ṁ − 2C`` skew); pass the reference
-    acceleration as ``qdd``.
-
-    Args:
-        robot: The robot model (its own payload is ignored here).
-        q: Joint positions, ``(..., dof)``.
-        qd: Joint velocities, ``(..., dof)``.
-        qdd: Joint (reference) accelerations, ``(..., dof)``.
-        qd_ref: Reference velocity for the Coriolis term, ``(..., dof)``; default ``qd``.
-        gravity: Include the gravity term.
-
-    Returns:
-        ``(..., dof, 10)``: N·m per unit parameter.
-    """
-    arrays: list[tuple[ArrayLike, str]] = [(q, "q"), (qd, "qd"), (qdd, "qdd")]
-    if qd_ref is not None:
-        arrays.append((qd_ref, "qd_ref"))
-    lead, flat = _states(robot, *arrays)
-    qf, qdf, qddf = flat[:3]
-    qrf = flat[3] if qd_ref is not None else qdf
-    ch = _chain(robot, qf, payload=False)
-    Mn, n = qdf.shape
-    v, vr, ar = _ref_motion(ch, qdf, qrf, qddf, _gravity_accel(robot, Mn, gravity))[-1]
-    F = ch.frames[:, n]
-    vf, vrf, arf, Sf = _to_frame(F, v), _to_frame(F, vr), _to_frame(F, ar), _to_frame(F, ch.S)
-    vxvr = _crm(vf, vrf)
-    Y = np.empty((Mn, n, N_INERTIAL_PARAMETERS))
-    for k, I in enumerate(_basis_inertias(Mn)):
-        f = _ref_force(I, vf, vrf, arf, vxvr)
-        Y[:, :, k] = np.einsum("nja,na->nj", Sf, f)
-    return Y.reshape(*lead, n, N_INERTIAL_PARAMETERS)
-
-
-# ---------------------------------------------------------------------------- compiled
-def _as_state(x: ArrayLike, n: int, name: str) -> FloatArray:
-    arr = np.ascontiguousarray(x, dtype=np.float64)
-    if arr.shape != (n,):
-        raise ArmtrajError(f"{name} must have shape ({n},), got {arr.shape}", field=name)
-    return arr
-
-
-def _as_batch(x: ArrayLike, n: int, name: str) -> FloatArray:
-    arr = np.ascontiguousarray(x, dtype=np.float64)
-    if arr.ndim != 2 or arr.shape[1] != n:
-        raise ArmtrajError(f"{name} must have shape (N, {n}), got {arr.shape}", field=name)
-    return arr
-
-
-class CompiledDynamics:
-    """Numba-compiled dynamics of one robot, for one state at a time (control loops).
-
-    The kernels (:mod:`armtraj.robot._dynamics_nb`) use the link-frame RNEA and CRBA; they
-    include the payload the robot carries when this object is built, the armature and (where
-    stated) the friction, exactly as the NumPy functions of this module. Single-state methods
-    take 1-D ``(dof,)`` arrays; they check only the shape (the hot path stays cheap), so pass
-    finite values.
-
-    Args:
-        robot: The robot model (with its payload, if any).
-
-    Attributes:
-        robot: The model the kernels were built from.
-        dof: Number of joints.
-    """
-
-    def __init__(self, robot: Robot) -> None:
-        from armtraj.robot import _dynamics_nb as nb
-
-        self._nb = nb
-        self.robot = robot
-        n = self.dof = robot.dof
-        ch = robot.chain
-        self._C = np.ascontiguousarray(np.stack((ch.C0, ch.C1, ch.C2)))
-        self._jp = np.ascontiguousarray(np.stack((ch.revolute.astype(float), ch.offsets), axis=1))
-        S = np.zeros((n, 6))
-        for i, j in enumerate(robot.joints):
-            Rp, pp = np.asarray(j.T_post)[:3, :3], np.asarray(j.T_post)[:3, 3]
-            z = Rp.T @ np.asarray(j.axis)
-            if j.kind is JointKind.REVOLUTE:
-                S[i, :3] = z
-                S[i, 3:] = np.cross(-Rp.T @ pp, z)
-            else:
-                S[i, 3:] = z
-        self._S = S
-        P = np.array([inertia_parameters(link) for link in robot.links])
-        P[-1] += inertia_parameters(robot.payload)
-        self._P = np.ascontiguousarray(P)
-        arm, damp, cp, cn = _drive_arrays(robot)
-        self._drv = np.ascontiguousarray(np.stack((arm, damp, cp, cn), axis=1))
-        self._g0 = np.ascontiguousarray(np.asarray(robot.base)[:3, :3].T @ robot.gravity)
-        self._zero = np.zeros(n)
-        self._arrays = (self._C, self._jp, self._S, self._P, self._drv, self._g0)
-
-    def inverse_dynamics(
-        self,
-        q: ArrayLike,
-        qd: ArrayLike,
-        qdd: ArrayLike,
-        *,
-        gravity: bool = True,
-        friction: bool = True,
-    ) -> FloatArray:
-        """Joint torques, ``(dof,)`` N·m; see :func:`inverse_dynamics`."""
-        n = self.dof
-        qa, qda, qdda = _as_state(q, n, "q"), _as_state(qd, n, "qd"), _as_state(qdd, n, "qdd")
-        return self._nb.inverse_dynamics(*self._arrays, qa, qda, qdda, gravity, friction)
-
-    def inverse_dynamics_batch(
-        self,
-        q: ArrayLike,
-        qd: ArrayLike,
-        qdd: ArrayLike,
-        *,
-        gravity: bool = True,
-        friction: bool = True,
-    ) -> FloatArray:
-        """Joint torques for ``(N, dof)`` states, ``(N, dof)`` N·m."""
-        n = self.dof
-        qa, qda, qdda = _as_batch(q, n, "q"), _as_batch(qd, n, "qd"), _as_batch(qdd, n, "qdd")
-        if not qa.shape == qda.shape == qdda.shape:
-            raise ArmtrajError(
-                f"q, qd, qdd shapes differ: {qa.shape}, {qda.shape}, {qdda.shape}", field="shape"
-            )
-        return self._nb.inverse_dynamics_batch(*self._arrays, qa, qda, qdda, gravity, friction)
-
-    def mass_matrix(self, q: ArrayLike) -> FloatArray:
-        """Mass matrix with armature, ``(dof, dof)`` kg·m²; see :func:`mass_matrix`."""
-        return self._nb.mass_matrix(
-            self._C, self._jp, self._S, self._P, self._drv, _as_state(q, self.dof, "q")
-        )
-
-    def gravity(self, q: ArrayLike) -> FloatArray:
-        """Gravity torque ``g(q)``, ``(dof,)`` N·m."""
-        z = self._zero
-        return self._nb.rnea(
-            self._C, self._jp, self._S, self._P, self._g0, _as_state(q, self.dof, "q"), z, z, True
-        )
-
-    def coriolis_vector(self, q: ArrayLike, qd: ArrayLike) -> FloatArray:
-        """Coriolis and centripetal torque ``C(q, qd) qd``, ``(dof,)`` N·m."""
-        n = self.dof
-        return self._nb.rnea(
-            self._C, self._jp, self._S, self._P, self._g0,
-            _as_state(q, n, "q"), _as_state(qd, n, "qd"), self._zero, False,
-        )  # fmt: skip
-
-    def slotine_li(
-        self,
-        q: ArrayLike,
-        qd: ArrayLike,
-        qd_ref: ArrayLike,
-        qdd_ref: ArrayLike,
-        *,
-        gravity: bool = True,
-    ) -> FloatArray:
-        """``M(q) qdd_ref + C(q, qd) qd_ref + g(q)``, ``(dof,)`` N·m, in one pass.
-
-        The feed-forward of Slotine and Li's adaptive law with the Christoffel ``C`` (see
-        :func:`slotine_li_torque`); armature included, friction not.
-        """
-        n = self.dof
-        qdd = _as_state(qdd_ref, n, "qdd_ref")
-        tau = self._nb.rnea_ref(
-            self._C, self._jp, self._S, self._P, self._g0, _as_state(q, n, "q"),
-            _as_state(qd, n, "qd"), _as_state(qd_ref, n, "qd_ref"), qdd, gravity,
-        )  # fmt: skip
-        return tau + self._drv[:, 0] * qdd
-
-    @property
-    def kernel_arrays(
-        self,
-    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-        """The model arrays ``(C, jp, S, P, drv, g0)`` the Numba kernels take.
-
-        See :mod:`armtraj.robot._dynamics_nb` for their layout; for callers that fuse a control
-        law with the dynamics in their own compiled code. Read-only by convention.
-        """
-        return self._arrays
-
-    def friction(self, qd: ArrayLike) -> FloatArray:
-        """Viscous plus Coulomb friction torque, ``(dof,)`` N·m; see :func:`friction_torque`."""
-        return self._nb.friction(self._drv, _as_state(qd, self.dof, "qd"))
-
-    def payload_regressor(
-        self,
-        q: ArrayLike,
-        qd: ArrayLike,
-        qdd: ArrayLike,
-        qd_ref: ArrayLike | None = None,
-        *,
-        gravity: bool = True,
-    ) -> FloatArray:
-        """Payload regressor ``(dof, 10)``; see :func:`payload_regressor` (same ``π``)."""
-        n = self.dof
-        qda = _as_state(qd, n, "qd")
-        qra = qda if qd_ref is None else _as_state(qd_ref, n, "qd_ref")
-        return self._nb.payload_regressor(
-            self._C, self._jp, self._S, self._g0, _as_state(q, n, "q"), qda,
-            _as_state(qdd, n, "qdd"), qra, gravity,
-        )  # fmt: skip
