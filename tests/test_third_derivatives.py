@@ -262,6 +262,9 @@ def test_trajectory_jerk_is_the_chain_rule(lin_path) -> None:
     sd, sdd, sddd = e.sd[:, None], e.sdd[:, None], e.sddd[:, None]
     want = ps.dddq * sd**3 + 3 * ps.ddq * sd * sdd + ps.dq * sddd
     assert_close(js.qddd, want, 1e-13, "chain rule")
+    # the compiled chain rule forms q̇ and q̈ exactly as the NumPy expressions do
+    assert np.array_equal(js.qd, ps.dq * sd)
+    assert np.array_equal(js.qdd, ps.dq * sdd + ps.ddq * sd * sd)
 
 
 def test_trajectory_jerk_against_finite_differences_in_time(puma, lin_path) -> None:

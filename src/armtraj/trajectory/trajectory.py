@@ -483,13 +483,16 @@ class Trajectory(_TimedMotion):
 
     def _joint(self, ta: FloatArray) -> tuple[FloatArray, JointSample]:
         """``(s, joint states)`` at times ``ta`` ``(N,)``, s (the chain rule of the module)."""
+        from armtraj.trajectory._chain_nb import chain_rule_kernel
+
         sc = self.scaling.evaluate(ta)
         s = np.clip(sc.s, 0.0, self.path.s_end)
         ps = self.path.evaluate(s)
-        sd, sdd, sddd = sc.sd[:, None], sc.sdd[:, None], sc.sddd[:, None]
-        sd2 = sd * sd
-        qddd = ps.dddq * (sd2 * sd) + ps.ddq * (3.0 * sd * sdd) + ps.dq * sddd
-        return s, JointSample(ps.q, ps.dq * sd, ps.dq * sdd + ps.ddq * sd2, qddd)
+        qd, qdd, qddd = np.empty((3, s.size, self.path.dof))  # one block
+        dq, ddq, dddq = (np.ascontiguousarray(a, dtype=float) for a in (ps.dq, ps.ddq, ps.dddq))
+        sd, sdd, sddd = (np.ascontiguousarray(a, dtype=float) for a in (sc.sd, sc.sdd, sc.sddd))
+        chain_rule_kernel(dq, ddq, dddq, sd, sdd, sddd, qd, qdd, qddd)
+        return s, JointSample(ps.q, qd, qdd, qddd)
 
     def _states(self, ta: FloatArray) -> tuple[FloatArray, FloatArray, np.ndarray, JointSample]:
         s, js = self._joint(ta)
