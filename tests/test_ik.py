@@ -749,3 +749,46 @@ def test_a_second_family_is_tried_first_and_used_along_paths() -> None:
     qs = QN + s[:, None] * np.radians([10, -5, 8, 20, 15, -10])
     Ts = PUMA.fk(qs)
     np.testing.assert_allclose(ikmod.ik(PUMA, Ts, QN, families=fams), PUMA.ik(Ts, QN), atol=1e-12)
+
+
+class _RightArm:
+    """A test family with four branches (the PUMA's right-shoulder ones) and its own labels."""
+
+    name = "right-arm"
+
+    def match(self, robot: Robot) -> ikmod.Match:
+        inner = ikmod.PUMA.match(robot).solver
+        if inner is None:
+            return ikmod.Match(family=self.name, solver=None, reason="not PUMA-type")
+        return ikmod.Match(family=self.name, solver=_RightArmSolver(inner))
+
+
+class _RightArmSolver:
+    def __init__(self, inner: ikmod.ClosedFormSolver) -> None:
+        self.inner = inner
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        return ("A", "B", "C", "D")
+
+    def branches(self, T: np.ndarray, seed: np.ndarray) -> ikmod.Branches:
+        b = self.inner.branches(T, seed)
+        return ikmod.Branches(
+            q=b.q[:, :4], singular=b.singular[:, :4], free=b.free[:, :4], slope=b.slope[:, :4],
+            miss=b.miss, free_joint=b.free_joint, coupled_joint=b.coupled_joint,
+        )
+
+    def continuation(self, branch: int) -> tuple[int, ...]:
+        return self.inner.continuation(branch)
+
+
+def test_a_family_with_four_branches_works_for_all_and_along_paths() -> None:
+    """Nothing in the front ends assumes the PUMA's eight branches or its labels."""
+    fams = (_RightArm(),)
+    sols = ikmod.ik_all(PUMA, PUMA.fk(QN), families=fams)
+    assert sols.labels == ("A", "B", "C", "D") and len(sols) == 4
+    np.testing.assert_allclose(sols.q, PUMA.ik_all(PUMA.fk(QN)).q[:4], atol=1e-12)
+    s = np.linspace(0.0, 1.0, 40)
+    qs = QN + s[:, None] * np.radians([10, -5, 8, 20, 15, -10])
+    Ts = PUMA.fk(qs)
+    np.testing.assert_allclose(ikmod.ik(PUMA, Ts, QN, families=fams), PUMA.ik(Ts, QN), atol=1e-12)

@@ -648,6 +648,18 @@ def test_invalid_dh_table_on_replace_is_an_armtraj_error() -> None:
         robot.replace(dh_table=np.zeros((6, 4)))
     with pytest.raises(ArmtrajError, match="DHConvention"):
         robot.replace(dh_convention="modified_dh")
+    bad: list[tuple[dict[str, object], str]] = [
+        ({"dh": "abc"}, "dh must be numeric"),
+        ({"links": (1,) * 6}, r"links\[0\] must be a LinkInertia"),
+        ({"drives": (None,) * 6}, r"drives\[0\] must be a Drive"),
+        ({"payload": 3.0}, "payload must be a Payload"),
+        ({"gravity": "down"}, "gravity must be numeric"),
+        ({"base": "here"}, "base must be numeric"),
+        ({"sources": 5}, "sources must be a mapping"),
+    ]
+    for changes, message in bad:
+        with pytest.raises(ArmtrajError, match=message):
+            robot.replace(**changes)
 
 
 def test_dh_convention_round_trips_through_yaml_and_urdf() -> None:

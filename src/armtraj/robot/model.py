@@ -280,8 +280,18 @@ class Drive:
         return g * self.coulomb_pos, g * self.coulomb_neg
 
 
+def _float_array(value: Any, what: str) -> FloatArray:
+    """``value`` as a float array, or an :class:`ArmtrajError` naming ``what``."""
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ArmtrajError(
+            f"{what} must be numeric, got {value!r}", field=what, value=value
+        ) from exc
+
+
 def _checked_transform(T: ArrayLike, what: str) -> FloatArray:
-    arr = np.asarray(T, dtype=float)
+    arr = _float_array(T, what)
     if arr.shape != (4, 4) or not np.all(np.isfinite(arr)):
         raise ArmtrajError(f"{what} must be a finite (4, 4) transform")
     R = arr[:3, :3]
@@ -384,16 +394,36 @@ class Robot:
             raise ArmtrajError(
                 f"robot {self.name}: {n} joints but {len(links)} links and {len(drives)} drives"
             )
+        for what, items, cls in (
+            ("joints", joints, Joint),
+            ("links", links, LinkInertia),
+            ("drives", drives, Drive),
+        ):
+            for i, item in enumerate(items):
+                if not isinstance(item, cls):
+                    raise ArmtrajError(
+                        f"robot {self.name}: {what}[{i}] must be a {cls.__name__}, got "
+                        f"{type(item).__name__}",
+                        field=what,
+                        value=item,
+                    )
+        if self.payload is not None and not isinstance(self.payload, LinkInertia):
+            raise ArmtrajError(
+                f"robot {self.name}: payload must be a Payload or None, got "
+                f"{type(self.payload).__name__}",
+                field="payload",
+                value=self.payload,
+            )
         object.__setattr__(self, "links", links)
         object.__setattr__(self, "drives", drives)
         object.__setattr__(self, "base", _checked_transform(self.base, f"robot {self.name} base"))
         object.__setattr__(self, "tool", _checked_transform(self.tool, f"robot {self.name} tool"))
-        g = np.asarray(self.gravity, dtype=float)
+        g = _float_array(self.gravity, f"robot {self.name} gravity")
         if g.shape != (3,) or not np.all(np.isfinite(g)):
             raise ArmtrajError(f"robot {self.name}: gravity must be a finite 3-vector")
         object.__setattr__(self, "gravity", frozen(g))
         if self.dh is not None:
-            dh = np.asarray(self.dh, dtype=float)
+            dh = _float_array(self.dh, f"robot {self.name} dh")
             if dh.shape != (n, 4) or not np.all(np.isfinite(dh)):
                 raise ArmtrajError(
                     f"robot {self.name}: dh must be a finite ({n}, 4) table of rows "
@@ -409,7 +439,16 @@ class Robot:
                 field="dh_convention",
                 value=self.dh_convention,
             )
-        object.__setattr__(self, "sources", dict(self.sources))
+        try:
+            sources = {str(k): str(v) for k, v in dict(self.sources).items()}
+        except (TypeError, ValueError) as exc:
+            raise ArmtrajError(
+                f"robot {self.name}: sources must be a mapping of strings, got "
+                f"{self.sources!r}",
+                field="sources",
+                value=self.sources,
+            ) from exc
+        object.__setattr__(self, "sources", sources)
 
     # ------------------------------------------------------------------ basic properties
     @property
