@@ -208,7 +208,7 @@ def phase_breakdown(robot, path, lim, n, reps):
 
         setattr(owner, attr, g)
 
-    def samples(self, pts, _f=topp_mod._Setup.samples):
+    def samples(self, pts, _f=topp_mod.SolveRequest.samples):
         t0 = time.perf_counter()
         out = _f(self, pts)
         dt = time.perf_counter() - t0
@@ -216,11 +216,11 @@ def phase_breakdown(robot, path, lim, n, reps):
         acc["row assembly (rest)"] -= dt  # counted inside assemble too
         return out
 
-    wrap(topp_mod._Setup, "assemble", "row assembly (rest)")
-    saved.append((topp_mod._Setup, "samples", topp_mod._Setup.samples))
-    topp_mod._Setup.samples = samples
-    wrap(topp_mod, "_passes", "passes")
-    wrap(topp_mod, "_dense_check", "dense check")
+    wrap(topp_mod.SolveRequest, "assemble", "row assembly (rest)")
+    saved.append((topp_mod.SolveRequest, "samples", topp_mod.SolveRequest.samples))
+    topp_mod.SolveRequest.samples = samples
+    wrap(topp_mod, "run_passes", "passes")
+    wrap(topp_mod, "dense_check", "dense check")
     try:
         solve_time_optimal(robot, path, lim, grid_points=n)
         for k in acc:

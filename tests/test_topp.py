@@ -83,9 +83,9 @@ def test_matches_highs_lp_joint_limits(seed):
     path = JointLine(rng.uniform(-1, 1, 6), rng.uniform(-1, 1, 6))
     lim = random_limits(rng, 6)
     sd0, sd1 = (0.0, 0.0) if seed == 0 else (0.3, 0.2)
-    setup = topp._Setup(None, path, lim, sd0, sd1, 3)
+    setup = topp.SolveRequest(None, path, lim, sd0, sd1, 3)
     pb = setup.assemble(np.linspace(0, 1, 31), np.ones(30), _nan)
-    st, _, lo, hi, x, u = topp._passes(pb, sd0**2, sd1**2, Backend.NUMBA)
+    st, _, lo, hi, x, u = topp.run_passes(pb, sd0**2, sd1**2, Backend.NUMBA)
     assert st == 0
     x_lp = _lp_profile(pb, sd0**2, sd1**2)
     np.testing.assert_allclose(x, x_lp, rtol=1e-7, atol=1e-10 * x.max())
@@ -98,12 +98,12 @@ def test_matches_highs_lp_splines_where_monotone(seed):
     rng = np.random.default_rng(seed)
     path = _spline(rng, np.zeros(6), n=4, spread=1.0)
     lim = random_limits(rng, 6)
-    setup = topp._Setup(None, path, lim, 0.0, 0.0, 3)
+    setup = topp.SolveRequest(None, path, lim, 0.0, 0.0, 3)
     pb = setup.assemble(np.linspace(0, 1, 41), np.ones(40), _nan)
-    st, _, lo, hi, x, u = topp._passes(pb, 0.0, 0.0, Backend.NUMBA)
+    st, _, lo, hi, x, u = topp.run_passes(pb, 0.0, 0.0, Backend.NUMBA)
     assert st == 0
     x_lp = _lp_profile(pb, 0.0, 0.0)
-    nm = topp._non_monotone(pb, x, u)
+    nm = topp.non_monotone_stages(pb, x, u)
     if not nm.any():
         np.testing.assert_allclose(x, x_lp, rtol=1e-6, atol=1e-10 * x.max())
     else:
@@ -126,9 +126,9 @@ def test_matches_highs_lp_with_tool_ellipse():
     path = JointLine(QN, QN + rng.uniform(-0.5, 0.5, 6))
     lim = Limits(dof=6, joint_velocity=np.full(6, 2.0), joint_acceleration=np.full(6, 5.0),
                  tool_speed=0.6, tool_acceleration=0.8)
-    setup = topp._Setup(PUMA, path, lim, 0.0, 0.0, 3)
+    setup = topp.SolveRequest(PUMA, path, lim, 0.0, 0.0, 3)
     pb = setup.assemble(np.linspace(0, 1, 21), np.ones(20), _nan)
-    st, _, lo, hi, x, u = topp._passes(pb, 0.0, 0.0, Backend.NUMBA)
+    st, _, lo, hi, x, u = topp.run_passes(pb, 0.0, 0.0, Backend.NUMBA)
     assert st == 0
     x_lp = _lp_profile(pb, 0.0, 0.0, n_poly=720)
     # outer polygon: a relaxation, so its optimum is >= ours, and within 1 - cos(pi/720) of it
@@ -143,11 +143,11 @@ def test_numba_equals_python_reference():
     lim = Limits(dof=6, joint_velocity=np.full(6, 1.0), joint_acceleration=np.full(6, 3.0),
                  joint_acceleration_min=np.full(6, -2.0), tool_acceleration=1.5)
     # the same discretised problem through both backends
-    setup = topp._Setup(PUMA, path, lim, 0.0, 0.0, 5)
-    grid = topp._initial_grid(1.0, 12, True, True, path.s_knots)
+    setup = topp.SolveRequest(PUMA, path, lim, 0.0, 0.0, 5)
+    grid = topp.initial_grid(1.0, 12, True, True, path.s_knots)
     pb = setup.assemble(grid, np.ones(grid.size - 1), _nan)
-    sa = topp._passes(pb, 0.0, 0.0, Backend.NUMBA)
-    sb = topp._passes(pb, 0.0, 0.0, Backend.PYTHON)
+    sa = topp.run_passes(pb, 0.0, 0.0, Backend.NUMBA)
+    sb = topp.run_passes(pb, 0.0, 0.0, Backend.PYTHON)
     assert sa[0] == sb[0] == 0
     np.testing.assert_allclose(sa[3], sb[3], rtol=1e-8, atol=1e-12)  # hi
     np.testing.assert_allclose(sa[4], sb[4], rtol=1e-8, atol=1e-12)  # x

@@ -21,7 +21,7 @@ def test_initial_grid_properties_random() -> None:
         uni = np.linspace(0.0, s_end, n)
         kn = np.concatenate([rng.uniform(-0.1, 1.1 * s_end, 8),
                              uni[rng.integers(1, n, 3)] + rng.uniform(-1e-4, 1e-4, 3) * d])
-        g = topp._initial_grid(s_end, n, gs, ge, kn)
+        g = topp.initial_grid(s_end, n, gs, ge, kn)
         assert g[0] == 0.0 and g[-1] == s_end
         assert np.all(np.diff(g) > 0.0)
         inside = kn[(kn > 0.0) & (kn < s_end)]
@@ -61,7 +61,7 @@ def test_scaling_times_match_closed_form() -> None:
 
 def test_point_layout_positions_and_indices() -> None:
     grid = np.array([0.0, 0.1, 0.35, 1.0])
-    pts, idx, tau = topp._point_layout(grid, 5)
+    pts, idx, tau = topp.point_layout(grid, 5)
     np.testing.assert_array_equal(tau, [0.0, 0.25, 0.5, 0.75, 1.0])
     assert pts.size == 4 + 3 * 3 and idx.shape == (3, 5)
     np.testing.assert_array_equal(pts[:4], grid)

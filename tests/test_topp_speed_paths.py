@@ -85,7 +85,7 @@ def test_compiled_dense_check_equals_reference(seed: int) -> None:
 
     robot, path, lim = _line_problem()
     rng = np.random.default_rng(seed)
-    setup = topp._Setup(robot, path, lim, 0.0, 0.0, 5)
+    setup = topp.SolveRequest(robot, path, lim, 0.0, 0.0, 5)
     assert setup.check is not None
     grid = np.unique(np.concatenate([[0.0, path.s_end], rng.uniform(0, path.s_end, 60)]))
     pb = setup.assemble(grid, np.ones(grid.size - 1), lambda s: np.full(s.shape, np.nan))
@@ -94,9 +94,9 @@ def test_compiled_dense_check_equals_reference(seed: int) -> None:
     u = rng.normal(0.0, 0.05, grid.size - 1)
     only = np.sort(rng.choice(grid.size - 1, 20, replace=False))
     for sel in (None, only):
-        got = topp._dense_check(setup, pb, x, u, only=sel)
+        got = topp.dense_check(setup, pb, x, u, only=sel)
         setup.check = None
-        ref = topp._dense_check(setup, pb, x, u, only=sel)
+        ref = topp.dense_check(setup, pb, x, u, only=sel)
         setup.check = CompiledCheck.of(tuple(setup.constraints))
         for g, r in zip(got, ref, strict=True):
             np.testing.assert_allclose(g, r, rtol=1e-13, atol=1e-15)
@@ -156,7 +156,7 @@ def test_speed_rows_kernel_equals_generic_rows(seed: int) -> None:
     dof = robot.dof
     grid = np.sort(np.concatenate([[0.0, 1.0], rng.uniform(0.0, 1.0, 60)]))
     m = 5
-    pts, idx, _ = topp._point_layout(grid, m)
+    pts, idx, _ = topp.point_layout(grid, m)
     ps = PathSamples.__new__(PathSamples)
     ps.s, ps.robot = pts, robot
     k = pts.size

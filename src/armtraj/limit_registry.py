@@ -30,6 +30,7 @@ from __future__ import annotations
 import enum
 import importlib
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 from armtraj.errors import ArmtrajError
@@ -109,7 +110,11 @@ class LimitSpec:
         return (self.name,) if self.deg_key is None else (self.name, self.deg_key)
 
     def constraint_class(self) -> Any:
-        """The stage-constraint class (``constraint`` resolved)."""
+        """The stage-constraint class (``constraint`` resolved, once per entry)."""
+        return self._constraint_class
+
+    @cached_property
+    def _constraint_class(self) -> Any:
         if isinstance(self.constraint, type):
             return self.constraint
         mod, _, cls = self.constraint.partition(":")

@@ -10,16 +10,15 @@ Moves, joints and via points are counted from 1 in every message (``move 3`` is 
 item of ``moves:``, ``limits.joint_velocity (joint 2)`` the second joint's value); the
 error's ``move`` detail is the 0-based index into ``Program.moves`` and ``move_number`` the
 1-based number the message shows. Unknown keys are rejected, with the nearest valid name
-suggested only when it is close (:func:`_suggest`). The reader checks everything
-that does not need geometry; reachability and feasibility are checked when the program is planned
-(:func:`armtraj.program.plan_program`).
+suggested only when it is close (:func:`~armtraj.program.validation.suggest`). The reader
+checks everything that does not need geometry (the typed reads are
+:class:`~armtraj.program.validation.Validator`'s); reachability and feasibility are checked
+when the program is planned (:func:`armtraj.program.plan_program`).
 """
 
 from __future__ import annotations
 
-import difflib
 import math
-from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -39,6 +38,7 @@ from armtraj.program.model import (
     PtpMove,
     SplineMove,
 )
+from armtraj.program.validation import Validator, show, suggest
 from armtraj.program.yamlmarks import MarkedDict, line_of, load_marked
 from armtraj.robot import Robot, list_robots, load_robot
 from armtraj.robot.io import payload_from_dict
@@ -81,179 +81,26 @@ MIN_PERIOD = 1e-5
 QUAT_NORM_TOL = 1e-3
 
 
-class _Reader:
+class _Reader(Validator):
     """Validation context: the file name for messages and the robot once it is known."""
 
     def __init__(self, source: str, base_dir: Path) -> None:
-        self.source = source
+        super().__init__(source)
         self.base_dir = base_dir
         self.robot: Robot | None = None
-
-    # ------------------------------------------------------------------ errors
-    def fail(
-        self,
-        container: Any,
-        key: Any,
-        path: str,
-        message: str,
-        *,
-        value: Any = None,
-        expected: str = "",
-        move: int | None = None,
-    ) -> ProgramError:
-        line = line_of(container, key)
-        where = f" line {line}" if line else ""
-        shown = path
-        prefix = f"moves[{move}]"
-        if move is not None and path.startswith(prefix):
-            rel = path[len(prefix):].lstrip(".")
-            shown = f"move {move + 1}" + (f": {rel}" if rel else "")
-        return ProgramError(
-            f"{self.source}{where}: {shown}: {message}",
-            field=shown,
-            value=value,
-            expected=expected,
-            line=line,
-            move=move,
-            move_number=None if move is None else move + 1,
-        )
-
-    def wrong(
-        self,
-        container: Any,
-        key: Any,
-        path: str,
-        expected: str,
-        value: Any,
-        move: int | None = None,
-    ) -> ProgramError:
-        return self.fail(
-            container,
-            key,
-            path,
-            f"expected {expected}, got {_show(value)}",
-            value=value,
-            expected=expected,
-            move=move,
-        )
-
-    # ------------------------------------------------------------------ shapes
-    def mapping(self, parent: Any, key: Any, path: str, move: int | None = None) -> MarkedDict:
-        value = parent[key]
-        if not isinstance(value, dict):
-            raise self.wrong(parent, key, path, "a mapping (key: value lines)", value, move)
-        return value if isinstance(value, MarkedDict) else MarkedDict(value)
-
-    def keys(
-        self, d: MarkedDict, allowed: Iterable[str], path: str, move: int | None = None
-    ) -> None:
-        allowed = tuple(allowed)
-        for key in d:
-            if key in allowed:
-                continue
-            near = _suggest(str(key), allowed)
-            hint = (
-                f"; did you mean '{near}'?"
-                if near
-                else f"; expected one of {', '.join(allowed)}"
-            )
-            raise self.fail(
-                d,
-                key,
-                f"{path}.{key}" if path else str(key),
-                f"unknown key '{key}'{hint}",
-                value=key,
-                expected=", ".join(allowed),
-                move=move,
-            )
-
-    def number(
-        self,
-        parent: Any,
-        key: Any,
-        path: str,
-        unit: str,
-        *,
-        positive: bool = False,
-        low: float | None = None,
-        high: float | None = None,
-        move: int | None = None,
-    ) -> float:
-        value = parent[key]
-        rng = _range(positive, low, high)
-        expected = f"a finite number{rng} ({unit})" if unit else f"a finite number{rng}"
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise self.wrong(parent, key, path, expected, value, move)
-        v = float(value) if abs(value) < 1e308 or isinstance(value, float) else math.inf
-        if not math.isfinite(v):
-            raise self.wrong(parent, key, path, expected, value, move)
-        if (
-            (positive and v <= 0)
-            or (low is not None and v < low)
-            or (high is not None and v > high)
-        ):
-            raise self.wrong(parent, key, path, expected, value, move)
-        return v
-
-    def vector(
-        self,
-        parent: Any,
-        key: Any,
-        path: str,
-        n: int,
-        unit: str,
-        *,
-        move: int | None = None,
-        allow_null: bool = False,
-        positive: bool = False,
-        label: str = "value",
-    ) -> FloatArray:
-        value = parent[key]
-        what = "positive finite numbers" if positive else "finite numbers"
-        nulls = " (null = the robot's own)" if allow_null else ""
-        expected = f"a list of {n} {what} ({unit}){nulls}"
-        if not isinstance(value, list) or len(value) != n:
-            raise self.wrong(parent, key, path, expected, value, move)
-        out = np.empty(n)
-        for i, item in enumerate(value):
-            if item is None and allow_null:
-                out[i] = math.nan
-                continue
-            ok = not isinstance(item, bool) and isinstance(item, int | float)
-            x = float(item) if ok and abs(item) < 1e308 else math.inf
-            if not ok or not math.isfinite(x) or (positive and x <= 0):
-                sub = f"{path} ({label} {i + 1})"
-                raise self.fail(
-                    value,
-                    i,
-                    sub,
-                    f"expected {'a positive finite' if positive else 'a finite'} number ({unit}), "
-                    f"got {_show(item)}",
-                    value=item,
-                    expected=expected,
-                    move=move,
-                )
-            out[i] = x
-        return out
-
-    def text(self, parent: Any, key: Any, path: str, move: int | None = None) -> str:
-        value = parent[key]
-        if not isinstance(value, str) or not value.strip():
-            raise self.wrong(parent, key, path, "a non-empty string", value, move)
-        return value
 
     def enum_profile(self, parent: Any, key: Any, path: str, move: int | None = None) -> Profile:
         value = parent[key]
         names = [p.value for p in Profile]
         if isinstance(value, str) and value.lower() in names:
             return Profile(value.lower())
-        near = _suggest(str(value), names)
+        near = suggest(str(value), names)
         hint = f" (did you mean '{near}'?)" if near else ""
         raise self.fail(
             parent,
             key,
             path,
-            f"expected one of {', '.join(names)}, got {_show(value)}{hint}",
+            f"expected one of {', '.join(names)}, got {show(value)}{hint}",
             value=value,
             expected=", ".join(names),
             move=move,
@@ -601,7 +448,7 @@ class _Reader:
             raise ProgramError(
                 f"{self.source}: a motion program must be a YAML mapping "
                 f"(robot:, start:, moves: ...), "
-                f"got {_show(doc)}",
+                f"got {show(doc)}",
                 expected="mapping",
             )
         doc = doc if isinstance(doc, MarkedDict) else MarkedDict(doc)
@@ -699,68 +546,6 @@ class _Reader:
             return fn(robot, T)
         except ArmtrajError as exc:  # pragma: no cover - transform() builds proper transforms
             raise self.fail(doc, key, key, exc.message) from None
-
-
-#: Similarity (difflib ratio) a suggested name needs, and the largest difference in length:
-#: ``'sped'`` gets ``'speed'``, ``'zone'`` gets no ``'name'``.
-SUGGEST_CUTOFF = 0.8
-SUGGEST_MAX_LENGTH_DIFF = 2
-
-
-def _suggest(word: str, names: Iterable[str]) -> str | None:
-    """The valid name a mistyped ``word`` most likely meant, or ``None`` when none is close.
-
-    Close means: the same letters in another order (``'lni'`` for ``'lin'``), or a difflib
-    similarity of at least :data:`SUGGEST_CUTOFF` with a length within
-    :data:`SUGGEST_MAX_LENGTH_DIFF`.
-    """
-    w = word.lower()
-    close = [n for n in names if abs(len(n) - len(w)) <= SUGGEST_MAX_LENGTH_DIFF]
-    for n in close:
-        if len(w) >= 3 and sorted(n) == sorted(w):
-            return n
-    near = difflib.get_close_matches(w, close, n=1, cutoff=SUGGEST_CUTOFF)
-    return near[0] if near else None
-
-
-def _range(positive: bool, low: float | None, high: float | None) -> str:
-    if positive and high is not None:
-        return f" in (0, {high:g}]"
-    if positive:
-        return " > 0"
-    if low is not None and high is not None:
-        return f" in [{low:g}, {high:g}]"
-    if low is not None:
-        return f" >= {low:g}"
-    if high is not None:
-        return f" <= {high:g}"
-    return ""
-
-
-def _show(value: Any) -> str:
-    """A short, one-line rendering of a YAML value for messages."""
-    if isinstance(value, str):
-        text = repr(value)
-        kind = " (a string)"
-    elif value is None:
-        return "nothing (null)"
-    elif isinstance(value, bool):
-        return f"{value} (a boolean)"
-    elif isinstance(value, dict):
-        text = (
-            "{"
-            + ", ".join(str(k) for k in list(value)[:6])
-            + (", ..." if len(value) > 6 else "")
-            + "}"
-        )
-        kind = " (a mapping)"
-    elif isinstance(value, list):
-        text = repr(list(value)) if len(repr(list(value))) < 80 else f"a list of {len(value)} items"
-        kind = ""
-    else:
-        text, kind = repr(value), ""
-    text = " ".join(text.split())
-    return (text if len(text) <= 80 else text[:77] + "...") + kind
 
 
 def parse_program(

@@ -893,7 +893,8 @@ def stage_rows(
     ``α u + β x <= κ γ_lim + γ_off`` there becomes ``(α + 2 Δ_i β) u + β x_i <= κ_i γ_lim +
     γ_off`` and an ellipse's ``P`` becomes ``P + 2 Δ_i Q``. ``corr[i, r]`` is subtracted from
     the bound of row ``r`` as ``β corr`` at both ends (the curvature pre-tightening of the speed
-    bounds, see ``topp._Setup.assemble``). A last row ``x <= x_cap`` closes every stage.
+    bounds, see ``topp_problem.SolveRequest.assemble``). A last row ``x <= x_cap`` closes every
+    stage.
 
     Args:
         lin_g: ``(N + 1, R, 4)`` point rows ``(α, β, γ_lim, γ_off)`` at the grid points.
@@ -984,8 +985,8 @@ def speed_rows(kind: int, d: FloatArray, cols: np.ndarray, hi: FloatArray, lo: F
     ``β <= 0``) is evaluated at every sample point and, per interval, ``scale`` times the largest
     positive second difference of ``x̄`` over its samples, capped at a quarter of its smallest
     ``x̄`` (0 where a bound is infinite), is the row's pre-tightening (see
-    ``topp._Setup.assemble``). Nothing of size ``K`` is formed; the twin of the constraints'
-    ``rows`` followed by :func:`speed_curvature_reference`, value for value.
+    ``topp_problem.SolveRequest.assemble``). Nothing of size ``K`` is formed; the twin of the
+    constraints' ``rows`` followed by :func:`speed_curvature_reference`, value for value.
 
     Args:
         kind: :data:`SPEED_JOINT` or :data:`SPEED_TOOL`.
@@ -1207,7 +1208,7 @@ def dense_check_simple(
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """The solver's dense check for joint velocity/acceleration and tool limits (compiled).
 
-    Fuses ``topp._ratios_layout`` (the quantity-over-limit ratios of every sample of every
+    Fuses ``topp_check._ratios_layout`` (the quantity-over-limit ratios of every sample of every
     interval, from the interval's own state) with :func:`between_bound`, without forming the
     ``(N c, G)`` array; the ratios are those of the constraints' ``ratio`` methods
     (``armtraj.timing.constraints``), with each division by a bound replaced by a product with
@@ -1242,7 +1243,7 @@ def dense_check_simple(
         G: Number of quantities.
 
     Returns:
-        ``(worst (n,), r_max (n, G), where (n,), ends (n,))`` as in ``topp._dense_check``.
+        ``(worst (n,), r_max (n, G), where (n,), ends (n,))`` as in ``topp_check.dense_check``.
     """
     n = rows.size
     c = tau.size

@@ -270,7 +270,7 @@ class StageConstraint(ABC):
             limits: The limits.
         """
         values = [getattr(limits, f) for f in spec.fields]
-        if not any(bool(np.any(np.isfinite(v))) for v in values):
+        if not any(np.isfinite(v).any() for v in values):
             return None
         return cls(*values)  # type: ignore[call-arg]
 

@@ -1,0 +1,235 @@
+"""Diagnosis of time-optimal problems without a solution, and of motions no limit times.
+
+:func:`raise_infeasible` names the binding constraint, the joint, s, the pose and the smallest
+factor on every limit (and payload fraction) that makes the problem feasible;
+:func:`refuse_unlimited` refuses stretches that no finite limit bounds. Part of
+:mod:`armtraj.timing.topp`.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+
+from armtraj._typing import FloatArray
+from armtraj.errors import ArmtrajError, InfeasibleError, UnlimitedMotionError
+from armtraj.limits import unlimited_message
+from armtraj.timing import _topp_kernels as K
+from armtraj.timing.constraints import PathSamples
+from armtraj.timing.topp_check import ratios
+from armtraj.timing.topp_problem import DiscreteProblem, SolveRequest, run_passes
+from armtraj.timing.topp_result import Backend, TimeOptimalScaling
+from armtraj.tolerances import ZERO_MOTION_TOL
+
+__all__ = ["raise_infeasible", "refuse_unlimited"]
+
+#: The solver's logger (one name for all its parts).
+log = logging.getLogger("armtraj.timing.topp")
+
+
+def refuse_unlimited(setup: SolveRequest, scaling: TimeOptimalScaling) -> None:
+    """Raise where no finite limit bounds the path speed over an interval of the grid.
+
+    An interval whose two ends both sit at the path speed cap (:data:`TOPP_SPEED_CAP`) is
+    bounded by no limit: its time (``~1 / TOPP_SPEED_CAP``) would be meaningless. A single grid
+    point at the cap is accepted (a point where every limited joint stands still for an
+    instant under velocity limits alone; the intervals on either side are timed by the limits).
+
+    Raises:
+        UnlimitedMotionError: Naming the joints that move there without limits and the s range.
+        ArmtrajError: The path does not move at all there ("nothing to move").
+    """
+    cap = scaling.x >= setup.x_cap * (1.0 - 1e-6)
+    both = cap[:-1] & cap[1:]
+    if not both.any():
+        return
+    grid = scaling.grid
+    touch = cap[:-1] | cap[1:]
+    # stretches of consecutive intervals that touch the cap and hold a fully capped interval
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], touch.astype(np.int8), [0]])))
+    s_end = setup.path.s_end
+    found: list[tuple[float, float, tuple[int, ...]]] = []
+    for a, b in zip(edges[::2], edges[1::2], strict=True):
+        if not both[a:b].any():
+            continue
+        s0, s1 = float(grid[a]), float(grid[b])
+        dq = setup.path.evaluate(np.linspace(s0, s1, 65)).dq
+        moved = np.max(np.abs(dq), axis=0) * (s1 - s0)
+        moving = tuple(int(j) + 1 for j in np.flatnonzero(moved > ZERO_MOTION_TOL))
+        if moving:
+            found.append((s0, s1, moving))
+        elif s0 <= 0.0 and s1 >= s_end:
+            raise ArmtrajError("time-optimal: the path does not move (its start and end "
+                               "configurations coincide): nothing to move", field="path",
+                               reason="nothing to move")
+        elif log.isEnabledFor(logging.DEBUG):
+            # no joint moves more than ZERO_MOTION_TOL here: no limit could give it a time
+            log.debug("time-optimal: the path stands still over s = [%.9g, %.9g]", s0, s1)
+    if not found:
+        return
+    s0, s1, moving = found[0]
+    whole = s0 <= 0.0 and s1 >= s_end
+    where = ("over the whole path" if whole else
+             f"over s = [{s0:.6g}, {s1:.6g}] of [0, {s_end:.6g}]")
+    if len(found) > 1:
+        where += f" (and {len(found) - 1} more stretch{'es' if len(found) > 2 else ''})"
+    free = set(setup.limits.unlimited_joints())
+    joints = tuple(j for j in moving if j in free) or moving
+    raise UnlimitedMotionError(
+        unlimited_message("time-optimal", joints, where, "a velocity or acceleration limit"),
+        joints=joints, s=(s0, s1), constraint="path_speed_cap",
+    )
+
+
+def _feasible(setup: SolveRequest, grid: FloatArray, kappa: FloatArray, backend: Backend) -> bool:
+    x0, xn = setup.sd_start**2, setup.sd_end**2
+
+    def nan(s: FloatArray) -> FloatArray:
+        return np.full(s.shape, np.nan)
+
+    pb0 = setup.assemble(grid, kappa, nan, viscous=False)
+    st0, _, _, _, xv, _ = run_passes(pb0, x0, xn, backend)
+    if not setup.has_viscous:
+        return st0 == K.STATUS_OK
+
+    def lin(s: FloatArray) -> FloatArray:
+        return np.interp(s, grid, np.maximum(xv, 0.0))
+
+    pb = setup.assemble(grid, kappa, lin if st0 == K.STATUS_OK else nan)
+    st, *_ = run_passes(pb, x0, xn, backend)
+    return st == K.STATUS_OK
+
+
+def raise_infeasible(setup: SolveRequest, pb: DiscreteProblem, status: int, stage: int,
+                     lo: FloatArray, hi: FloatArray, kappa: FloatArray, backend: Backend) -> None:
+    """Raise the :class:`~armtraj.errors.InfeasibleError` of a failed pass (never returns).
+
+    Args:
+        setup: The request.
+        pb: The problem whose passes failed.
+        status: The passes' status (:data:`armtraj.timing._topp_kernels.STATUS_START`: the
+            start speed is not controllable; else no admissible control at ``stage``).
+        stage: The failing stage.
+        lo: ``(N + 1,)`` lower ends of the controllable sets.
+        hi: ``(N + 1,)`` upper ends.
+        kappa: ``(N,)`` the limit factors of the failing round.
+        backend: The passes' implementation, for the probes.
+
+    Raises:
+        InfeasibleError: Always: the culprit, where, and the feasible limit (payload) scale.
+    """
+    grid = pb.grid
+    ok_kappa = np.ones_like(kappa)
+    # the culprit: a group whose removal makes the problem feasible
+    culprit = -1
+    for g in range(len(setup.names)):
+        pbg = setup.assemble(grid, ok_kappa, lambda s: np.full(s.shape, np.nan), ps=pb.ps,
+                             drop_group=g)
+        st, *_ = run_passes(pbg, setup.sd_start**2, setup.sd_end**2, backend)
+        if st == K.STATUS_OK:
+            culprit = g
+            break
+    if status == K.STATUS_START:
+        s_at, where = 0.0, (
+            f"the start speed sd_start = {setup.sd_start:.6g} exceeds the largest controllable "
+            f"speed {math.sqrt(max(hi[0], 0.0)):.6g}"
+        )
+        stage = 0
+    else:
+        s_at = float(grid[stage])
+        where = f"no admissible path acceleration on s = [{grid[stage]:.6g}, {grid[stage + 1]:.6g}]"
+        if stage == grid.size - 2 and setup.sd_end > 0:
+            where += f" that reaches the end speed sd_end = {setup.sd_end:.6g}"
+    if culprit < 0:
+        # no single quantity: name the one most over its limit at rest at that stage
+        sub = PathSamples.subset(pb.ps, pb.idx[stage])
+        r = ratios(setup, sub, np.zeros(sub.s.size), np.zeros(sub.s.size))
+        culprit = int(r.max(axis=0).argmax()) if r.size else 0
+    name = setup.names[culprit] if setup.names else "none"
+    cons, k = setup.group_owner(culprit) if setup.names else (None, 0)
+    joint = cons.joint_of(k) if cons is not None else None
+    kind = name.split("[")[0]
+    q = setup.path.evaluate(np.array([s_at])).q[0]
+    pose = setup.robot.fk(q) if setup.robot is not None else None
+    # smallest factor on every limit that makes the problem feasible
+    scale = _limit_scale(setup, grid, backend)
+    payload_scale = None
+    if kind == "joint_torque" and setup.robot is not None and setup.robot.payload is not None:
+        payload_scale = _payload_scale(setup, grid, backend)
+    qs = ", ".join(f"{v:.4f}" for v in q)
+    msg = f"time-optimal: infeasible: {where}; binding {name}"
+    if joint is not None:
+        msg += f" (joint {joint})"
+    msg += f" at s = {s_at:.6g}, q = [{qs}]"
+    if pose is not None:
+        p = pose[:3, 3]
+        msg += f", tool at [{p[0]:.4f}, {p[1]:.4f}, {p[2]:.4f}] m"
+    if scale is None:
+        msg += f"; no scaling of the limits up to x{_SCALE_MAX:g} makes it feasible"
+    else:
+        msg += f"; feasible with every limit scaled by x{scale:.6g}"
+    if payload_scale is not None:
+        msg += f", or with the payload mass scaled by x{payload_scale:.6g}"
+    raise InfeasibleError(
+        msg, constraint=name, joint=joint, s=s_at, q=q, pose=pose, scale=scale,
+        payload_scale=payload_scale,
+    )
+
+
+_SCALE_MAX = 1e6
+
+
+def _limit_scale(setup: SolveRequest, grid: FloatArray, backend: Backend) -> float | None:
+    def ok(k: float) -> bool:
+        try:
+            s2 = SolveRequest(setup.robot, setup.path, setup.limits.scaled_all(k),
+                        setup.sd_start, setup.sd_end, setup.m)
+        except ArmtrajError:
+            return False
+        return _feasible(s2, grid, np.ones(grid.size - 1), backend)
+
+    hi = 2.0
+    while not ok(hi):
+        hi *= 4.0
+        if hi > _SCALE_MAX:
+            return None
+    lo = 1.0
+    for _ in range(40):
+        mid = math.sqrt(lo * hi)
+        if ok(mid):
+            hi = mid
+        else:
+            lo = mid
+        if hi / lo < 1.0 + 1e-6:
+            break
+    return hi
+
+
+def _payload_scale(setup: SolveRequest, grid: FloatArray, backend: Backend) -> float:
+    from armtraj.robot.model import Payload
+
+    robot = setup.robot
+    if robot is None or robot.payload is None:
+        return 1.0
+    pl = robot.payload
+
+    def ok(lam: float) -> bool:
+        r2 = robot.with_payload(Payload(mass=pl.mass * lam, com=pl.com, inertia=pl.inertia * lam))
+        s2 = SolveRequest(r2, setup.path, setup.limits, setup.sd_start, setup.sd_end, setup.m,
+                    setup.cset)
+        return _feasible(s2, grid, np.ones(grid.size - 1), backend)
+
+    if not ok(0.0):
+        return 0.0
+    lo, hi = 0.0, 1.0
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        if ok(mid):
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-6:
+            break
+    return lo
