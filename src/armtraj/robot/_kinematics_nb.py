@@ -10,7 +10,7 @@ loop over samples that LLVM vectorises:
 2. the chain's ``z_frames`` (:class:`~armtraj.robot.chain.KinematicChain`): fixed frames ``F_i``
    between motions about (or along) the local z axis. In the running product ``F_0 Z(θ_1) ...
    F_{i-1}`` the z column is joint ``i``'s axis ``z_i`` and the origin a point ``p_i`` on it
-   (base-reference frame); a rotation about z only mixes two columns, a translation along z only
+   (world frame); a rotation about z only mixes two columns, a translation along z only
    moves the origin, and a DH link's frame (``[[1, 0, 0, a], [0, c, -s, 0], [0, s, c, d]]``)
    multiplies only its non-zero terms;
 3. the velocity/acceleration recursion over the joints, from ``z_i``, ``p_i`` and the tool

@@ -8,7 +8,7 @@ Joint ``i`` (0-based) moves as ``T_{i-1,i}(q_i) = C0[i] + sin θ · C1[i] + (1 -
 with ``θ = q_i + offsets[i]`` (revolute), or ``T_{i-1,i}(q_i) = C0[i] + d · C1[i]`` with
 ``d = q_i + offsets[i]`` (prismatic),
 
-and the tool pose is ``T_base_tool(q) = base · T_01(q_1) ⋯ T_{n-1,n}(q_n) · tool`` in the
+and the tool pose is ``T_world_tool(q) = base · T_01(q_1) ⋯ T_{n-1,n}(q_n) · tool`` in the
 base-reference (world) frame, the frame of :meth:`Robot.fk <armtraj.robot.model.Robot.fk>`.
 """
 
@@ -65,11 +65,11 @@ class KinematicChain:
         tool: ``(4, 4)`` ``T_flange_tool``.
         z_frames: ``(dof + 1, 3, 4)`` the chain as fixed frames between motions about (or
             along) local z, top 3x4 blocks. With ``M_i`` a rotation taking z to ``axes[i]``,
-            ``Motion(axis_i, θ) = M_i Motion(z, θ) M_iᵀ``, so ``T_base_tool(q) = F_0 Z(θ_1) F_1
+            ``Motion(axis_i, θ) = M_i Motion(z, θ) M_iᵀ``, so ``T_world_tool(q) = F_0 Z(θ_1) F_1
             ⋯ Z(θ_n) F_n`` with ``F_0 = base T_pre_1 M_1``, ``F_i = M_iᵀ T_post_i T_pre_{i+1}
             M_{i+1}`` and ``F_n = M_nᵀ T_post_n tool``. In the running product ``F_0 Z ⋯
             F_{i-1}`` the z column is joint ``i``'s axis and the origin a point on it, in the
-            base-reference frame; each motion mixes only two columns (or shifts the origin),
+            world frame; each motion mixes only two columns (or shifts the origin),
             which is what the compiled tool kernels (:mod:`armtraj.robot._kinematics_nb`)
             exploit.
     """

@@ -1,6 +1,6 @@
 """Forward kinematics kernels (batched) and tool-point velocity and acceleration.
 
-All results are in the base-reference frame: the frame in which ``robot.base`` places the
+All results are in the world frame: the frame in which ``robot.base`` places the
 robot, i.e. the frame of ``robot.fk``. The tool point is the origin of the tool frame
 (``robot.tool`` applied to the flange).
 """
@@ -33,7 +33,7 @@ __all__ = [
 
 
 def fk_numpy(robot: Robot, q: ArrayLike) -> FloatArray:
-    """Tool pose ``T_base_tool`` by plain NumPy products (the reference implementation).
+    """Tool pose ``T_world_tool`` by plain NumPy products (the reference implementation).
 
     Args:
         robot: The robot model.
@@ -124,7 +124,7 @@ def _fk_kernel(
 
 
 def fk(robot: Robot, q: ArrayLike) -> FloatArray:
-    """Tool pose ``T_base_tool`` for joint positions ``q`` (compiled kernel).
+    """Tool pose ``T_world_tool`` for joint positions ``q`` (compiled kernel).
 
     Each joint transform is formed as ``C0 + sin θ C1 + (1 - cos θ) C2`` (``C0 + d C1`` for a
     prismatic joint) from ``robot.chain`` (:class:`~armtraj.robot.chain.KinematicChain`) and
@@ -151,7 +151,7 @@ def fk(robot: Robot, q: ArrayLike) -> FloatArray:
 
 
 def _axis_points(robot: Robot, q: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Joint axes, points on them and the tool point, in the base-reference frame.
+    """Joint axes, points on them and the tool point, in the world frame.
 
     Args:
         robot: The robot model.
@@ -349,7 +349,7 @@ def tool_path_derivatives_flat(
 def tool_velocity_acceleration(
     robot: Robot, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike
 ) -> tuple[FloatArray, FloatArray]:
-    """Tool-point twist and classical acceleration in the base-reference frame.
+    """Tool-point twist and classical acceleration in the world frame.
 
     ``twist = J(q) q̇`` and ``accel = J(q) q̈ + J̇(q, q̇) q̇``, computed by a forward recursion
     over the joints, in blocks of samples in a compiled Numba kernel
@@ -393,7 +393,7 @@ def tool_state(
         qdd: ``(..., dof)`` joint accelerations, rad/s² or m/s² (broadcast against ``q``).
 
     Returns:
-        ``T (..., 4, 4)``: ``T_base_tool`` (m); ``twist (..., 6)``: ``[v; ω]`` (m/s, rad/s);
+        ``T (..., 4, 4)``: ``T_world_tool`` (m); ``twist (..., 6)``: ``[v; ω]`` (m/s, rad/s);
         ``accel (..., 6)``: ``[a; α]`` (m/s², rad/s²), all over the broadcast leading shape.
 
     Raises:
@@ -404,7 +404,7 @@ def tool_state(
 
 
 def jacobian_dot(robot: Robot, q: ArrayLike, qd: ArrayLike) -> FloatArray:
-    """Time derivative of the geometric Jacobian ``J̇(q, q̇)`` in the base-reference frame.
+    """Time derivative of the geometric Jacobian ``J̇(q, q̇)`` in the world frame.
 
     Column ``i`` of a revolute joint is ``[ż_i × (p_t - p_i) + z_i × (ṗ_t - ṗ_i); ż_i]`` and of a
     prismatic joint ``[ż_i; 0]``, with ``ż_i = ω_{i-1} × z_i``.

@@ -9,7 +9,7 @@ where ``Motion`` is a rotation about (revolute) or a translation along (prismati
 ``T_post_i``; its inertial parameters are expressed there (for standard DH that is Corke's link
 frame at the distal end of the link; for URDF it is the child link frame).
 
-The full chain is ``T_base_tool(q) = base @ T_01(q1) @ ... @ T_{n-1,n}(qn) @ tool``.
+The full chain is ``T_world_tool(q) = base @ T_01(q1) @ ... @ T_{n-1,n}(qn) @ tool``.
 
 Because ``Motion`` is affine in (sin θ, 1 - cos θ) for a revolute joint, each joint transform is
 precomputed as ``C0 + sin θ · C1 + (1 - cos θ) · C2`` (``C0 + d · C1`` for a prismatic joint),
@@ -361,7 +361,7 @@ class Robot:
         base: ``T_world_base``: where the robot's base sits, (4, 4).
         tool: ``T_flange_tool``: the tool (TCP) in the flange frame, (4, 4).
         payload: Optional load at the flange.
-        gravity: Gravity in the base-reference frame, (3,), m/s².
+        gravity: Gravity in the world frame, (3,), m/s².
         dh: The DH table the chain was built from, (dof, 4) rows ``[a, alpha, d, theta]``, or
             ``None``. Used to recognise arms with a closed-form inverse kinematics.
         dh_convention: The convention of ``dh``.
@@ -587,10 +587,11 @@ class Robot:
         """Forward kinematics: the tool pose in the world frame, base and tool included.
 
         ``T_world_tool(q) = base · T_01(q1) ⋯ T_{n-1,n}(qn) · tool``, where ``base`` is
-        ``T_world_base`` and ``tool`` is ``T_flange_tool``. The *world* frame (also called the
-        base-reference frame) is the frame in which ``base`` places the robot; it is the frame
-        of every Cartesian quantity of the library (``T_base_tool``, ``p_base_tcp``, Jacobian
-        rows, IK targets, gravity). With ``base`` the identity it is the first joint's DH frame.
+        ``T_world_base`` and ``tool`` is ``T_flange_tool``. The *world* frame is the frame in which
+        ``base`` places the robot (other layers call it the base-reference frame, and their
+        ``T_base_tool``, ``p_base_tcp`` are in it); it is the frame of every Cartesian quantity
+        of the library: poses, Jacobian rows, tool velocities, IK targets, gravity. With
+        ``base`` the identity it is the first joint's DH frame.
 
         Args:
             q: Joint positions, ``(..., dof)``, rad or m.
@@ -603,14 +604,14 @@ class Robot:
         return kinematics.fk(self, q)
 
     def jacobian(self, q: ArrayLike) -> FloatArray:
-        """Geometric Jacobian of the tool point in the base frame.
+        """Geometric Jacobian of the tool point in the world frame.
 
         Args:
             q: Joint positions, ``(..., dof)``.
 
         Returns:
             ``(..., 6, dof)`` with rows ``[v; ω]``: tool linear velocity (m/s) and angular
-            velocity (rad/s) in the base frame per unit joint rate.
+            velocity (rad/s) in the world frame per unit joint rate.
         """
         frames = self.fk_all(q)
         lead = frames.shape[:-3]

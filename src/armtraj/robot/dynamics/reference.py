@@ -8,7 +8,7 @@ against it in the tests; the payload regressor is in :mod:`armtraj.robot.dynamic
 
 Formulation
 -----------
-All quantities are spatial vectors in the base-reference frame (the frame of ``Robot.fk``) with
+All quantities are spatial vectors in the world frame (the frame of ``Robot.fk``) with
 Plücker coordinates taken at its origin: a motion vector is ``[ω; v_O]`` (angular velocity, and
 the velocity of the body point that is momentarily at the origin), a force vector ``[n_O; f]``
 (moment about the origin, force). With ``S_i`` the motion subspace of joint ``i`` (``[z; p × z]``
@@ -303,7 +303,7 @@ def rnea(
         q: Joint positions, ``(..., dof)``, rad or m.
         qd: Joint velocities, ``(..., dof)``, rad/s or m/s.
         qdd: Joint accelerations, ``(..., dof)``, rad/s² or m/s².
-        gravity: Include gravity (``robot.gravity``, base-reference frame).
+        gravity: Include gravity (``robot.gravity``, world frame).
         payload: Include ``robot.payload``.
 
     Returns:

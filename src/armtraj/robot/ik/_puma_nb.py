@@ -96,7 +96,7 @@ def closed_form_kernel(
     """Eight closed-form branches of each tool pose.
 
     Args:
-        T: ``(N, 4, 4)`` tool poses in the base-reference frame.
+        T: ``(N, 4, 4)`` tool poses in the world frame.
         binv: ``(4, 4)`` inverse of ``robot.base``.
         tinv: ``(4, 4)`` inverse of ``robot.tool``.
         seed: ``(N, 6)`` seeds of the free joint at degenerate singularities.

@@ -1,6 +1,6 @@
 """Numerical inverse kinematics: Levenberg-Marquardt with joint-limit projection.
 
-For a pose error ``e = [p* - p(q); log(R* R(q)ᵀ)]`` (m, rad; base-reference frame) and the
+For a pose error ``e = [p* - p(q); log(R* R(q)ᵀ)]`` (m, rad; world frame) and the
 geometric Jacobian ``J(q)`` (rows ``[v; ω]``), one step is the damped least-squares step
 
     ``Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e``,
@@ -378,7 +378,7 @@ def solve(
 
     Args:
         robot: The robot.
-        T: ``(4, 4)`` or ``(N, 4, 4)`` tool poses in the base-reference frame, m.
+        T: ``(4, 4)`` or ``(N, 4, 4)`` tool poses in the world frame, m.
         q_seed: ``(dof,)`` (shared) or ``(N, dof)`` seeds, rad or m.
         tol: Position tolerance, m.
         rot_tol: Orientation tolerance, rad.
