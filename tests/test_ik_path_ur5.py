@@ -114,6 +114,14 @@ def check_joint_path(
     s_o, q_o = oracle
     gap = np.max(np.abs(jp.evaluate(s_o).q - q_o))
     assert gap <= 1e-5, f"{path.kind}: joints differ from the SciPy continuation by {gap:.3g} rad"
+    # d³q/ds³ against central differences of d²q/ds², away from the knots
+    h = 1e-6 * path.s_end
+    s3 = s[1:-1]
+    s3 = s3[np.min(np.abs(s3[:, None] - jp.s_knots[None, :]), axis=1) > 4 * h]
+    fd = (jp.evaluate(s3 + h).ddq - jp.evaluate(s3 - h).ddq) / (2 * h)
+    err = np.abs(jp.evaluate(s3).dddq - fd).max()
+    scale = max(1.0, float(np.abs(fd).max()))
+    assert err <= 1e-5 * scale, f"{path.kind}: d3q/ds3 off its differences by {err:.3g}"
 
 
 def _report_arcs(ur5: armtraj.Robot) -> list[CartesianPath]:
