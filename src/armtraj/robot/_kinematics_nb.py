@@ -36,7 +36,9 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from armtraj import _kernel_cache
 from armtraj._typing import FloatArray
+from armtraj.robot import _trig_nb
 from armtraj.robot._trig_nb import sincos_into
 
 __all__ = ["BLOCK", "tool_path_kernel", "tool_state_kernel"]
@@ -284,3 +286,9 @@ def tool_path_kernel(
         al_out: ``(N, 3)`` output angular acceleration ``α`` (``ω''``).
     """
     _tool_core(q, qd, qdd, F, rev, off, False, np.empty((0, 4, 4)), v_out, w_out, a_out, al_out)
+
+
+# Every kernel here calls armtraj.robot._trig_nb: their disk cache is renewed when it changes.
+for _kernel in (_tool_core, tool_state_kernel, tool_path_kernel):
+    _kernel_cache.depends_on(_kernel, _trig_nb)
+del _kernel

@@ -22,8 +22,10 @@ from typing import TYPE_CHECKING
 import numba
 import numpy as np
 
+from armtraj._kernel_cache import depends_on
 from armtraj._typing import ArrayLike, FloatArray
 from armtraj.errors import ArmtrajError
+from armtraj.robot import kinematics
 from armtraj.robot.ik.errors import limit_error, not_converged_error, singular_error
 from armtraj.robot.ik.poses import check_poses, wrap_into_limits
 from armtraj.robot.ik.protocol import IKMethod, IKSolutions
@@ -299,6 +301,12 @@ def _lm_kernel(
         if chain and not ok:
             return n
     return -1
+
+
+# The kernels call the joint-transform kernels of armtraj.robot.kinematics (inlined): their disk
+# cache is renewed when that file changes.
+depends_on(_error_jacobian, kinematics)
+depends_on(_lm_kernel, kinematics)
 
 
 def _robot_arrays(robot: Robot) -> tuple[FloatArray, ...]:
