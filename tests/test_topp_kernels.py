@@ -27,9 +27,9 @@ def test_ubounds_slopes_match_finite_differences(seed):
     lo_n, hi_n, td = 0.0, 3.0, 0.02
     h = 1e-7
     for x in rng.uniform(0.01, 0.4, 10):
-        U, dU, L, dL = K._ubounds(lin, ell, x, lo_n, hi_n, td)
-        Up, _, Lp, _ = K._ubounds(lin, ell, x + h, lo_n, hi_n, td)
-        Um, _, Lm, _ = K._ubounds(lin, ell, x - h, lo_n, hi_n, td)
+        U, dU, L, dL = K.stage_ubounds(lin, ell, x, lo_n, hi_n, td)
+        Up, _, Lp, _ = K.stage_ubounds(lin, ell, x + h, lo_n, hi_n, td)
+        Um, _, Lm, _ = K.stage_ubounds(lin, ell, x - h, lo_n, hi_n, td)
         # away from kinks (where the active row changes) the slope is the derivative
         if abs((Up - U) / h - (U - Um) / h) < 1e-4 * (1 + abs(dU)):
             assert dU == pytest.approx((Up - Um) / (2 * h), rel=1e-5, abs=1e-6)
