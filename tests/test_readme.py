@@ -11,5 +11,12 @@ def test_readme_quick_start_runs(capsys):
     assert blocks, "README has no python block"
     namespace: dict[str, object] = {}
     exec(compile(blocks[0], str(README), "exec"), namespace)  # noqa: S102 - our own README
-    assert "dense check: OK" in capsys.readouterr().out
-    assert namespace["result"].duration > 4.0  # type: ignore[attr-defined]
+    out = capsys.readouterr().out
+    assert "4.275 s" in out and "dense check: OK" in out
+    imports = re.findall(r"^(?:from \S+ )?import .*$", blocks[0], re.M)
+    assert imports == ["import numpy as np", "import armtraj"], imports  # the flat API only
+    traj, trap, res = namespace["traj"], namespace["trap"], namespace["res"]
+    assert f"{trap.duration:.3f}" == "6.607"  # type: ignore[attr-defined]
+    assert isinstance(res, namespace["armtraj"].Trajectory)  # type: ignore[attr-defined]
+    assert res.result.duration == res.duration  # type: ignore[attr-defined]
+    assert traj.result.active  # type: ignore[attr-defined]

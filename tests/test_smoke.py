@@ -27,3 +27,34 @@ def test_import_is_light_and_public_names_load_on_first_use():
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
+
+
+def test_every_public_name_is_flat_lazy_and_not_shadowed_by_a_submodule():
+    """Each name of ``armtraj.__all__`` is ``armtraj.X``, also after every submodule loaded."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, armtraj\n"
+        "lazy = [n for n in armtraj.__all__ if n not in vars(armtraj)]\n"
+        "assert 'numpy' not in sys.modules\n"
+        "import importlib, pkgutil\n"
+        "for m in pkgutil.walk_packages(armtraj.__path__, 'armtraj.'):\n"
+        "    if not m.name.startswith(('armtraj.cli', 'armtraj.__main__', 'armtraj.sim',\n"
+        "                              'armtraj.report',\n"
+        "                              'armtraj.paper', 'armtraj.program.simulate')):\n"
+        "        importlib.import_module(m.name)\n"
+        "import types\n"
+        "for n in armtraj.__all__:\n"
+        "    v = getattr(armtraj, n)\n"
+        "    assert not isinstance(v, types.ModuleType), n\n"
+        "assert set(armtraj.__all__) <= set(dir(armtraj))\n"
+        "assert {'Robot', 'Limits', 'Trajectory', 'ptp', 'lin', 'circ', 'spline', 'retime',\n"
+        "        'check', 'solve_time_optimal', 'read_program', 'plan_program', 'JointLine',\n"
+        "        'CartesianArc', 'QuinticScaling'} <= set(lazy)\n"
+        "assert armtraj.Profile is armtraj.program.Profile\n"
+        "assert armtraj.check is armtraj.trajectory.check  # the function, not the module\n"
+        "assert issubclass(armtraj.MoveTrajectory, armtraj.Trajectory)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr

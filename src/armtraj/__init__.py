@@ -1,8 +1,25 @@
 """armtraj: time-optimal, limit-true motions and closed-loop tracking for 6-axis arms.
 
-The public names below are loaded on first use (PEP 562), so that ``import armtraj`` and the
-command line's ``--help`` stay fast: NumPy, SciPy and the compiled kernels are imported only
-when something needs them.
+The public API is flat: every name below is ``armtraj.X``. The names are loaded on first use
+(PEP 562), so that ``import armtraj`` and the command line's ``--help`` stay fast: NumPy, SciPy
+and the compiled kernels are imported only when something needs them.
+
+- robots: :class:`Robot`, :func:`load_robot`, :func:`list_robots`;
+- limits and budgets: :class:`Limits`, :class:`Budget`;
+- paths: :class:`JointLine`, :class:`JointSpline` (:class:`SplineEnd`),
+  :class:`CartesianLine`, :class:`CartesianArc`, :func:`joint_path_from_cartesian`;
+- time laws: :class:`CubicScaling`, :class:`QuinticScaling`, :class:`TrapezoidScaling`,
+  :class:`SynchronizedPTP`, :func:`fastest_scaling` (:class:`TimeLaw`),
+  :func:`cartesian_scaling` (:class:`ArcAcceleration`), and the time-optimal
+  :func:`solve_time_optimal` (:class:`TimeOptimalResult`);
+- trajectories: :class:`Trajectory`, :class:`TrajectorySequence`, the dense :func:`check`
+  (:class:`CheckReport`);
+- moves: the builders :func:`ptp`, :func:`lin`, :func:`circ`, :func:`spline` (each a
+  :class:`MoveTrajectory`), the move types :class:`Ptp`, :class:`Lin`, :class:`Circ`,
+  :class:`Spline` with :func:`plan_move`, the :class:`Profile`; :func:`retime` for planner
+  waypoints;
+- programs: :func:`read_program`, :func:`parse_program`, :func:`plan_program` (:class:`Plan`);
+- errors: :class:`ArmtrajError` and its subclasses.
 """
 
 from __future__ import annotations
@@ -27,8 +44,31 @@ from armtraj.errors import (
 if TYPE_CHECKING:  # pragma: no cover
     from armtraj.budget import Budget
     from armtraj.limits import Limits
+    from armtraj.motion import Circ, Lin, Profile, Ptp, Spline
+    from armtraj.path import (
+        CartesianArc,
+        CartesianLine,
+        JointLine,
+        JointSpline,
+        SplineEnd,
+        joint_path_from_cartesian,
+    )
+    from armtraj.program import Plan, parse_program, plan_program, read_program
     from armtraj.retiming import retime
     from armtraj.robot import Robot, list_robots, load_robot
+    from armtraj.timing.classic import (
+        ArcAcceleration,
+        CubicScaling,
+        QuinticScaling,
+        SynchronizedPTP,
+        TimeLaw,
+        TrapezoidScaling,
+        cartesian_scaling,
+        fastest_scaling,
+    )
+    from armtraj.timing.topp import TimeOptimalResult, solve_time_optimal
+    from armtraj.trajectory import CheckReport, Trajectory, TrajectorySequence, check
+    from armtraj.trajectory.moves import MoveTrajectory, circ, lin, plan_move, ptp, spline
 
 logging.getLogger(__name__).addHandler(logging.NullHandler())
 
@@ -41,26 +81,78 @@ _LAZY = {
     "Robot": "armtraj.robot",
     "list_robots": "armtraj.robot",
     "load_robot": "armtraj.robot",
+    **{name: "armtraj.path" for name in (
+        "CartesianArc", "CartesianLine", "JointLine", "JointSpline", "SplineEnd",
+        "joint_path_from_cartesian")},
+    **{name: "armtraj.timing.classic" for name in (
+        "ArcAcceleration", "CubicScaling", "QuinticScaling", "SynchronizedPTP", "TimeLaw",
+        "TrapezoidScaling", "cartesian_scaling", "fastest_scaling")},
+    "TimeOptimalResult": "armtraj.timing.topp",
+    "solve_time_optimal": "armtraj.timing.topp",
+    "CheckReport": "armtraj.trajectory.check",
+    "check": "armtraj.trajectory.check",
+    "Trajectory": "armtraj.trajectory.trajectory",
+    "TrajectorySequence": "armtraj.trajectory.sequence",
+    **{name: "armtraj.motion.kinds" for name in ("Circ", "Lin", "Profile", "Ptp", "Spline")},
+    **{name: "armtraj.trajectory.moves" for name in (
+        "MoveTrajectory", "circ", "lin", "plan_move", "ptp", "spline")},
     "retime": "armtraj.retiming",
+    **{name: "armtraj.program" for name in (
+        "Plan", "parse_program", "plan_program", "read_program")},
 }
 
 __all__ = [
+    "ArcAcceleration",
     "ArmtrajError",
     "Budget",
     "BudgetError",
+    "CartesianArc",
+    "CartesianLine",
+    "CheckReport",
+    "Circ",
+    "CubicScaling",
     "InfeasibleError",
     "JointLimitError",
+    "JointLine",
+    "JointSpline",
     "Limits",
+    "Lin",
+    "MoveTrajectory",
     "OutputError",
+    "Plan",
+    "Profile",
     "ProgramError",
+    "Ptp",
+    "QuinticScaling",
     "Robot",
     "SimulationError",
     "SingularityError",
+    "Spline",
+    "SplineEnd",
+    "SynchronizedPTP",
+    "TimeLaw",
+    "TimeOptimalResult",
+    "Trajectory",
+    "TrajectorySequence",
+    "TrapezoidScaling",
     "UnlimitedMotionError",
     "UnreachableError",
+    "cartesian_scaling",
+    "check",
+    "circ",
+    "fastest_scaling",
+    "joint_path_from_cartesian",
+    "lin",
     "list_robots",
     "load_robot",
+    "parse_program",
+    "plan_move",
+    "plan_program",
+    "ptp",
+    "read_program",
     "retime",
+    "solve_time_optimal",
+    "spline",
 ]
 
 

@@ -2,7 +2,10 @@
 
 :func:`retime` builds the clamped C2 cubic spline through the waypoints over uniformly spaced
 ``s`` in ``[0, 1]`` (the same path as toppra's ``SplineInterpolator(ss, qs, bc_type="clamped")``)
-and returns the time-optimal scaling of it under the given limits.
+and returns the time-optimal trajectory along it under the given limits: a
+:class:`~armtraj.trajectory.moves.MoveTrajectory` (``traj.at_time(t)``, ``traj(t)``,
+``traj.path``, ``traj.scaling``), the solver's result on ``traj.result``. It works without a
+robot for joint limits alone.
 """
 
 from __future__ import annotations
@@ -15,24 +18,16 @@ import numpy as np
 from armtraj._typing import ArrayLike
 from armtraj.errors import ArmtrajError
 from armtraj.limits import Limits
+from armtraj.motion.kinds import Profile
 from armtraj.path.joint import JointSpline, SplineEnd
-from armtraj.timing.topp import Backend, TimeOptimalResult, solve_time_optimal
+from armtraj.timing.topp import Backend, solve_time_optimal
 from armtraj.tolerances import ZERO_MOTION_TOL
+from armtraj.trajectory.moves import MoveTrajectory
 
 if TYPE_CHECKING:  # pragma: no cover
     from armtraj.robot.model import Robot
 
-__all__ = ["RetimeResult", "retime"]
-
-
-class RetimeResult(TimeOptimalResult):
-    """A :class:`~armtraj.timing.topp.TimeOptimalResult` plus the path it times.
-
-    Attributes:
-        path: The :class:`~armtraj.path.joint.JointSpline` through the waypoints.
-    """
-
-    path: JointSpline
+__all__ = ["retime"]
 
 
 def retime(
@@ -51,7 +46,7 @@ def retime(
     sd_end: float = 0.0,
     grid_points: int | None = None,
     backend: Backend = Backend.NUMBA,
-) -> RetimeResult:
+) -> MoveTrajectory:
     """Time-optimal retiming of joint waypoints through a cubic spline.
 
     Args:
@@ -72,8 +67,11 @@ def retime(
         backend: Kernel or plain-Python reference.
 
     Returns:
-        A :class:`RetimeResult`; ``result.path`` is the spline and ``result.scaling`` the time
-        scaling, so ``q(t) = result.path.evaluate(result.scaling.evaluate(t).s).q``.
+        The :class:`~armtraj.trajectory.moves.MoveTrajectory` along the spline: ``.path`` is
+        the :class:`~armtraj.path.joint.JointSpline`, ``.scaling`` the time-optimal scaling,
+        ``.result`` the solver's :class:`~armtraj.timing.topp.TimeOptimalResult` (``grid``,
+        ``active``, ``max_ratio``), ``.at_time(t)`` / ``traj(t)`` the joint states; with a
+        ``robot``, also the tool quantities and the dense ``check``.
 
     Raises:
         ArmtrajError: Bad waypoints or limits; all waypoints equal ("nothing to move").
@@ -140,9 +138,6 @@ def retime(
     path = JointSpline(s_knots, q, end=end)
     res = solve_time_optimal(robot, path, lim, sd_start=sd_start, sd_end=sd_end,
                              grid_points=grid_points, backend=backend)
-    out = RetimeResult(res.scaling, res.grid, res.x, res.u, res.active, res.max_ratio,
-                       res.iterations, res.check_points)
-    object.__setattr__(out, "path", path)
-    if not math.isfinite(out.duration):
+    if not math.isfinite(res.duration):  # pragma: no cover - the solver refuses these
         raise ArmtrajError("retime: internal error: non-finite duration")
-    return out
+    return MoveTrajectory(robot, path, res.scaling, profile=Profile.OPTIMAL, result=res)

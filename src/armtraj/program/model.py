@@ -1,8 +1,9 @@
 """The validated motion program: frozen values, SI units, no YAML left in them.
 
 A :class:`Program` is what :func:`armtraj.program.read_program` returns. Its moves are targets
-and options only; :func:`armtraj.program.plan_program` turns them into paths, time scalings and
-trajectories with the path, timing and trajectory layers.
+and options only; :func:`armtraj.program.plan_program` turns each into a move type of
+:mod:`armtraj.motion` and plans it through the one move pipeline
+(:func:`armtraj.trajectory.moves.plan_move`). :class:`Profile` is the move types' own.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from typing import ClassVar
 
 from armtraj._typing import FloatArray
 from armtraj.limits import Limits
+from armtraj.motion.kinds import Profile
 from armtraj.robot.model import Robot
 
 __all__ = [
@@ -27,19 +29,6 @@ __all__ = [
     "Move",
     "SplineMove",
 ]
-
-
-class Profile(enum.Enum):
-    """The time law of a move."""
-
-    #: Shortest time under every limit (the paper's multi-constraint algorithm).
-    OPTIMAL = "optimal"
-    #: Trapezoidal speed (linear segment with parabolic blends, paper eqs 12-15).
-    TRAPEZOID = "trapezoid"
-    #: Cubic polynomial with zero end velocities (paper eqs 9-10).
-    CUBIC = "cubic"
-    #: Quintic polynomial with zero end velocities and accelerations.
-    QUINTIC = "quintic"
 
 
 class MoveKind(enum.Enum):

@@ -1,6 +1,9 @@
-"""Turning a validated program into timed trajectories with the path, timing and IK layers.
+"""Turning a validated program into timed trajectories through the one move pipeline.
 
-For each move, in order, from the configuration the previous move ended in:
+Each move of the program becomes a move type of :mod:`armtraj.motion` (:func:`move_type`) and is
+planned by :func:`armtraj.trajectory.moves.plan_move`, in order, from the configuration the
+previous move ended in, exactly as the Python builders (``armtraj.ptp``, ``armtraj.lin``, ...)
+plan it:
 
 * ``ptp`` to joints: a straight joint line; to a pose: the IK solution within the joint limits
   nearest the current configuration (:func:`armtraj.robot.ik.ik`), then a straight joint line;
@@ -13,10 +16,11 @@ For each move, in order, from the configuration the previous move ended in:
   cumulative chord length in joint space.
 
 An omitted target orientation is the current tool orientation. The move is then timed by its
-profile: ``optimal`` with :func:`armtraj.timing.topp.solve_time_optimal` under the move's
-limits; ``trapezoid``, ``cubic`` and ``quintic`` with the classic law of
-:mod:`armtraj.timing.classic` whose speed and acceleration bounds on s keep every joint and tool
-limit (see :func:`classic_bounds`).
+profile (:func:`armtraj.motion.time_law`): ``optimal`` with
+:func:`armtraj.timing.topp.solve_time_optimal` under the move's limits; ``trapezoid``,
+``cubic`` and ``quintic`` with the classic law of :mod:`armtraj.timing.classic` whose speed and
+acceleration bounds on s keep every joint and tool limit (see :func:`classic_bounds`). Program
+moves start and end at rest.
 
 Every error raised on the way is re-raised with the move named (``move N``, counted from 1, its
 kind and YAML line) and, in its details, ``move`` (the 0-based index into ``program.moves``)
@@ -36,27 +40,35 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from armtraj._typing import FloatArray, frozen
-from armtraj.errors import ArmtrajError, InfeasibleError, UnlimitedMotionError, UnreachableError
-from armtraj.limits import Limits, unlimited_message
+from armtraj.errors import ArmtrajError
+from armtraj.motion.kinds import CLASSIC_SAMPLES, Circ, Lin, MoveType, Ptp, Spline, classic_bounds
 from armtraj.program.model import (
     CircMove,
     LinMove,
     Move,
     PoseTarget,
-    Profile,
     Program,
     PtpMove,
     SplineMove,
 )
 from armtraj.robot.model import Robot
-from armtraj.tolerances import ZERO_MOTION_TOL
 
 if TYPE_CHECKING:  # pragma: no cover
     from armtraj.budget import Budget
     from armtraj.path.base import JointPath
     from armtraj.timing.base import TimeScaling
+    from armtraj.timing.topp import TimeOptimalResult
+    from armtraj.trajectory.moves import MoveTrajectory
 
-__all__ = ["PlannedMove", "Plan", "Progress", "classic_bounds", "plan_program"]
+__all__ = [
+    "CLASSIC_SAMPLES",
+    "Plan",
+    "PlannedMove",
+    "Progress",
+    "classic_bounds",
+    "move_type",
+    "plan_program",
+]
 
 #: A progress callback: fraction done in [0, 1] and a short label of the current stage.
 Progress = Callable[[float, str], None]
@@ -66,9 +78,6 @@ log = logging.getLogger(__name__)
 #: The reader's default interpolation period, s: a plan whose setpoints fit at this period but
 #: not at the program's is refused with cause ``period``.
 DEFAULT_PERIOD = 0.01
-
-#: Samples of s used to bound a path's derivatives for the classic laws.
-CLASSIC_SAMPLES = 2001
 
 
 @dataclass(frozen=True)
@@ -80,9 +89,11 @@ class PlannedMove:
         path: The joint path (a ``CartesianJointPath`` for lin/circ, whose ``.cartesian`` is the
             geometric path).
         scaling: The time scaling.
-        trajectory: ``Trajectory(robot, path, scaling)``.
+        trajectory: The move's :class:`~armtraj.trajectory.moves.MoveTrajectory` (a
+            ``Trajectory(robot, path, scaling)``).
         optimal: The :class:`~armtraj.timing.topp.TimeOptimalResult` for ``optimal`` moves (its
-            ``grid`` and ``active`` name the binding constraint along s), else ``None``.
+            ``grid`` and ``active`` name the binding constraint along s), else ``None``
+            (also ``trajectory.result``).
         t_start: Start time within the program, s.
         compute_time: Wall time spent planning this move, s.
     """
@@ -90,8 +101,8 @@ class PlannedMove:
     move: Move
     path: JointPath
     scaling: TimeScaling
-    trajectory: Any
-    optimal: Any
+    trajectory: MoveTrajectory
+    optimal: TimeOptimalResult | None
     t_start: float
     compute_time: float
 
@@ -213,175 +224,52 @@ def _reraise(exc: ArmtrajError, move: Move) -> ArmtrajError:
     return new
 
 
-def _pose(robot: Robot, target: PoseTarget, T_prev: FloatArray) -> FloatArray:
+def _pose(target: PoseTarget, T_prev: FloatArray) -> FloatArray:
+    """``(4, 4)`` the target's pose, its orientation ``T_prev``'s when the program gives none."""
     T = np.eye(4)
     T[:3, 3] = target.xyz
     T[:3, :3] = T_prev[:3, :3] if target.R is None else target.R
     return T
 
 
-def _chord_knots(q: FloatArray) -> FloatArray:
-    """Knots in [0, 1] by cumulative chord length of ``(n, dof)`` points."""
-    d = np.linalg.norm(np.diff(q, axis=0), axis=1)
-    if np.any(d <= 0):
-        k = int(np.argmax(d <= 0))  # knot 0 is the start, knot k is via point k (from 1)
-        first = "the start" if k == 0 else f"via point {k}"
-        raise ArmtrajError(
-            f"spline: {first} and via point {k + 1} are the same configuration; remove one"
-            + ("; nothing to move" if np.all(d <= 0) else ""),
-            field="via",
-            value=k + 1,
-        )
-    s = np.concatenate([[0.0], np.cumsum(d)])
-    return s / s[-1]
+def move_type(move: Move, T0: FloatArray) -> MoveType:
+    """The move type of :mod:`armtraj.motion` that plans a program's move.
 
-
-def classic_bounds(robot: Robot, path: JointPath, limits: Limits) -> tuple[float, float]:
-    """Bounds ``(V, A)`` on ṡ and |s̈| under which every joint and tool limit holds.
-
-    Along a path ``x(s)`` (a joint, or the tool point), ``ẋ = x' ṡ`` and
-    ``ẍ = x' s̈ + x'' ṡ²``. With ``m1 = max |x'|`` and ``m2 = max |x''|`` over the path, and a
-    limit ``L``, ``|ẋ| <= L`` holds for ``ṡ <= L / m1``, and ``|ẍ| <= m1 A + m2 V² <= L`` holds
-    when ``V² <= L / (2 m2)`` and ``A = (L - m2 V²) / m1``. The tightest bound over all
-    quantities is returned. Maxima are taken over :data:`CLASSIC_SAMPLES` samples of s; the
-    dense check re-verifies the result. Asymmetric joint bounds use the smaller magnitude.
+    Omitted orientations are resolved here: a target without one keeps the orientation of the
+    tool pose the move starts from (a spline's via pose, the previous via pose's).
 
     Args:
-        robot: The robot (for the tool derivatives).
-        path: The joint path.
-        limits: The move's limits.
+        move: The program's move.
+        T0: ``(4, 4)`` the tool pose the move starts from.
 
     Returns:
-        ``(V, A)`` in (unit of s)/s and (unit of s)/s².
-
-    Raises:
-        UnlimitedMotionError: No acceleration-type limit applies to the moving joints or the
-            tool (``V`` may be ``inf``: acceleration limits alone are enough).
-        ArmtrajError: The path does not move ("nothing to move").
+        The :class:`~armtraj.motion.Ptp`, ``Lin``, ``Circ`` or ``Spline``.
     """
-    from armtraj.robot.kinematics import tool_velocity_acceleration
-
-    s = np.linspace(0.0, path.s_end, CLASSIC_SAMPLES)
-    ps = path.evaluate(s)
-    d1, d2 = tool_velocity_acceleration(robot, ps.q, ps.dq, ps.ddq)
-    jv = np.minimum(np.asarray(limits.joint_velocity), -np.asarray(limits.joint_velocity_min))
-    ja = np.minimum(
-        np.asarray(limits.joint_acceleration), -np.asarray(limits.joint_acceleration_min)
-    )
-    rows: list[tuple[float, float, float, float]] = []  # (m1, m2, velocity limit, accel limit)
-    m1j, m2j = np.max(np.abs(ps.dq), axis=0), np.max(np.abs(ps.ddq), axis=0)
-    for j in range(robot.dof):
-        rows.append((float(m1j[j]), float(m2j[j]), float(jv[j]), float(ja[j])))
-    for sl, vname, aname in (
-        (slice(0, 3), "tool_speed", "tool_acceleration"),
-        (slice(3, 6), "tool_angular_speed", "tool_angular_acceleration"),
-    ):
-        m1 = float(np.max(np.linalg.norm(d1[:, sl], axis=1)))
-        m2 = float(np.max(np.linalg.norm(d2[:, sl], axis=1)))
-        rows.append((m1, m2, float(getattr(limits, vname)), float(getattr(limits, aname))))
-    V = math.inf
-    for m1, m2, lv, la in rows:
-        if m1 > 0 and math.isfinite(lv):
-            V = min(V, lv / m1)
-        if m2 > 0 and math.isfinite(la):
-            V = min(V, math.sqrt(la / (2.0 * m2)))
-    A = math.inf
-    for m1, m2, _lv, la in rows:
-        if m1 > 0 and math.isfinite(la):
-            A = min(A, (la - m2 * V * V) / m1 if math.isfinite(V) else la / m1)
-    if not math.isfinite(A):
-        # no acceleration-type limit on anything that moves: a classic law would start and
-        # stop in no time (with a speed limit alone, a step in speed); acceleration alone is
-        # enough (V = inf: the law never cruises)
-        moved = m1j * path.s_end
-        moving = [j + 1 for j in range(robot.dof) if moved[j] > ZERO_MOTION_TOL]
-        if not moving:
-            raise ArmtrajError("the path does not move: nothing to move", field="path",
-                               reason="nothing to move")
-        joints = tuple(j for j in moving if not math.isfinite(float(ja[j - 1]))) or tuple(moving)
-        raise UnlimitedMotionError(
-            unlimited_message("classic profile", joints, "over the whole move",
-                              "an acceleration limit (a classic time law needs one)"),
-            joints=joints, s=(0.0, float(path.s_end)), constraint="joint_acceleration",
-        )
-    if A <= 0 or V <= 0:  # pragma: no cover - every bound above is a positive ratio
-        raise InfeasibleError(f"classic profile: the bounds V = {V:.6g}, A = {A:.6g} on the "
-                              "path speed are not positive", constraint="limits")
-    return V, A
-
-
-def _time(robot: Robot, path: JointPath, move: Move) -> tuple[TimeScaling, Any]:
-    if move.profile is Profile.OPTIMAL:
-        from armtraj.timing.topp import solve_time_optimal
-
-        result = solve_time_optimal(robot, path, move.limits)
-        return result.scaling, result
-    from armtraj.timing.classic import TimeLaw, fastest_scaling
-
-    V, A = classic_bounds(robot, path, move.limits)
-    return fastest_scaling(TimeLaw(move.profile.value), path.s_end, V, A), None
-
-
-def _joint_path(robot: Robot, move: Move, q0: FloatArray, T0: FloatArray, g_p: float) -> JointPath:
-    from armtraj.path.joint import JointLine, JointSpline, SplineEnd
-
     if isinstance(move, PtpMove):
         if move.joints is not None:
-            q1 = np.asarray(move.joints)
-        elif move.pose is not None:
-            from armtraj.robot.ik import ik
-
-            q1 = np.asarray(ik(robot, _pose(robot, move.pose, T0), q0), dtype=float)
-        else:  # pragma: no cover - the reader sets exactly one of joints and pose
-            raise ArmtrajError("a ptp move needs joints or a pose")
-        if np.max(np.abs(q1 - q0)) <= ZERO_MOTION_TOL:
-            raise ArmtrajError("the target equals the current configuration; nothing to move",
-                               field="target", reason="nothing to move")
-        return JointLine(q0, q1)
+            return Ptp(joints=move.joints)
+        if move.pose is not None:
+            return Ptp(pose=_pose(move.pose, T0))
+        raise ArmtrajError("a ptp move needs joints or a pose")  # pragma: no cover
     if isinstance(move, SplineMove):
         if move.joints is not None:
-            knots = np.vstack([q0, np.asarray(move.joints)])
-        else:
-            from armtraj.robot.ik import ik
-
-            rows = [q0]
-            T_prev = T0
-            for k, target in enumerate(move.poses):
-                T = _pose(robot, target, T_prev)
-                try:
-                    rows.append(np.asarray(ik(robot, T, rows[-1]), dtype=float))
-                except ArmtrajError as exc:
-                    raise type(exc)(f"via pose {k + 1}: {exc.message}", **exc.details) from None
-                T_prev = T
-            knots = np.vstack(rows)
-        return JointSpline(_chord_knots(knots), knots, end=SplineEnd.CLAMPED)
-    from armtraj.path.cartesian import CartesianArc, CartesianLine
-    from armtraj.path.ik_path import joint_path_from_cartesian
-    from armtraj.robot.ik import ik
-
+            return Spline(joints=move.joints)
+        poses = []
+        T_prev = T0
+        for target in move.poses:
+            T_prev = _pose(target, T_prev)
+            poses.append(T_prev)
+        return Spline(poses=np.stack(poses))
     if isinstance(move, LinMove):
-        T1 = _pose(robot, move.pose, T0)
-        ik(robot, T1, q0)  # an unreachable end is named as such, before the path is built
-        cpath: Any = CartesianLine(T0, T1)
-    elif isinstance(move, CircMove):
+        return Lin(pose=_pose(move.pose, T0))
+    if isinstance(move, CircMove):
         if move.via is not None and move.pose is not None:
-            T_via = _pose(robot, move.via, T0)
-            T1 = _pose(robot, move.pose, T0)
-            ik(robot, T1, q0)
-            try:  # the via orientation is the slerp's, not known here: check its reach only
-                ik(robot, T_via, q0)
-            except UnreachableError as exc:
-                raise UnreachableError(f"via point: {exc.message}", **exc.details) from None
-            except ArmtrajError:
-                pass
-            cpath = CartesianArc.through(T0, T_via[:3, 3], T1)
-        elif move.centre is not None and move.normal is not None:
-            cpath = CartesianArc.about_centre(T0, move.centre, move.normal, move.angle)
-        else:  # pragma: no cover - the reader sets via + pose or centre + normal
-            raise ArmtrajError("a circ move needs via and to, or centre, normal and angle")
-    else:  # pragma: no cover - the reader only builds the four kinds
-        raise ArmtrajError(f"unknown move kind {move.kind}")
-    return joint_path_from_cartesian(robot, cpath, q0, g_p=g_p)
+            return Circ(via=move.via.xyz, pose=_pose(move.pose, T0))
+        if move.centre is not None and move.normal is not None:
+            return Circ(centre=move.centre, normal=move.normal, angle=move.angle)
+        raise ArmtrajError(  # pragma: no cover - the reader sets one of the two
+            "a circ move needs via and to, or centre, normal and angle")
+    raise ArmtrajError(f"unknown move kind {move.kind}")  # pragma: no cover
 
 
 def _require_setpoints(program: Program, out: list[PlannedMove], duration: float,
@@ -433,7 +321,8 @@ def plan_program(program: Program, *, progress: Progress | None = None,
             ``duration``).
     """
     from armtraj.budget import Budget
-    from armtraj.trajectory import Trajectory, TrajectorySequence
+    from armtraj.trajectory import TrajectorySequence
+    from armtraj.trajectory.moves import plan_move
 
     budget = Budget() if budget is None else budget
     robot = program.robot
@@ -446,18 +335,18 @@ def plan_program(program: Program, *, progress: Progress | None = None,
         t0 = time.perf_counter()
         T0 = np.asarray(robot.fk(q))
         try:
-            path = _joint_path(robot, move, q, T0, program.g_p)
-            scaling, optimal = _time(robot, path, move)
-            traj = Trajectory(robot, path, scaling)
+            traj = plan_move(robot, move_type(move, T0), q, move.limits, profile=move.profile,
+                             g_p=program.g_p)
         except ArmtrajError as exc:
             raise _reraise(exc, move) from None
+        path = traj.path
         out.append(
             PlannedMove(
                 move=move,
                 path=path,
-                scaling=scaling,
+                scaling=traj.scaling,
                 trajectory=traj,
-                optimal=optimal,
+                optimal=traj.result,
                 t_start=t_start,
                 compute_time=time.perf_counter() - t0,
             )
