@@ -160,3 +160,15 @@ def test_joint_only_time_law_without_a_robot():
         time_law(None, path, Limits(dof=2, joint_acceleration=1.0, tool_speed=1.0),
                  Profile.CUBIC)
     assert math.isfinite(scaling.duration)
+
+
+def test_the_motions_page_example_runs():
+    import re
+
+    page = Path(__file__).resolve().parents[1] / "docs" / "motions.md"
+    block = re.findall(r"```python\n(.*?)```", page.read_text(encoding="utf-8"), re.S)[0]
+    namespace: dict[str, object] = {}
+    exec(compile(block, str(page), "exec"), namespace)  # noqa: S102 - our own page
+    fast, classic = namespace["fast"], namespace["traj"]
+    assert fast.duration == pytest.approx(classic.duration, rel=1e-4)  # type: ignore[attr-defined]
+    assert fast.result is not None  # type: ignore[attr-defined]
