@@ -86,7 +86,12 @@ def test_constraint_set_is_held_by_the_caller_and_checks_the_robot_each_time() -
     path = JointLine(np.zeros(6), np.full(6, 0.3))
     a = topp.solve_time_optimal(puma, path, lim, constraints=cset, grid_points=40)
     b = topp.solve_time_optimal(puma, path, lim, grid_points=40)
-    np.testing.assert_array_equal(a.x, b.x)  # the same solve, the set built once
+    np.testing.assert_array_equal(a.x, b.x)  # the same solve
+    kept = ConstraintSet.of(puma, lim)
+    assert ConstraintSet.of(puma, lim) is kept  # kept with the limits object, built once
+    assert ConstraintSet.of(puma, lim.replace(tool_speed=0.4)) is not kept  # a new object
+    with pytest.raises(ArmtrajError, match="need a robot model"):
+        ConstraintSet.of(None, lim)  # the robot checks run on every call
     with pytest.raises(ArmtrajError, match="another Limits"):
         topp.solve_time_optimal(puma, path, lim.replace(tool_speed=0.4), constraints=cset)
     with pytest.raises(ArmtrajError, match="need a robot model"):

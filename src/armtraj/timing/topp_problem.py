@@ -102,7 +102,8 @@ class SolveRequest:
         sd_start: Path speed at the start, >= 0.
         sd_end: Path speed at the end, >= 0.
         m: Samples per interval (both ends included, >= 3).
-        cset: The constraint set of ``limits`` (default: built here).
+        cset: The constraint set of ``limits`` (default: :meth:`ConstraintSet.of`, the one kept
+            with the limits).
 
     Raises:
         ArmtrajError: The limits need a robot, or the dofs differ.
@@ -118,7 +119,7 @@ class SolveRequest:
         self.sd_end = sd_end
         self.m = m
         if cset is None:
-            cset = ConstraintSet.build(robot, limits)
+            cset = ConstraintSet.of(robot, limits)
         else:
             cset.require(robot)
         self.cset = st = cset
