@@ -26,7 +26,7 @@ import numpy as np
 
 from armtraj._typing import FloatArray, frozen
 from armtraj.errors import ArmtrajError, ProgramError
-from armtraj.limit_registry import LIMITS, LimitKind, program_keys
+from armtraj.limit_registry import LIMITS, LimitKind, limit_spec, program_keys
 from armtraj.limits import Limits
 from armtraj.program.model import (
     CircMove,
@@ -65,6 +65,8 @@ PROGRAM_KEYS = (
 )
 #: Keys of a program's ``limits:`` (the registry's: every limit in SI and its degree form).
 _LIMIT_KEYS = program_keys()
+#: A move's own limit keys and the limits they set.
+_MOVE_LIMIT_KEYS = (("speed", "tool_speed"), ("acceleration", "tool_acceleration"))
 _KINDS = ("ptp", "lin", "circ", "spline")
 _OVERRIDES = ("speed", "acceleration", "velocity_scale", "acceleration_scale", "profile", "name")
 #: Keys allowed in a move (exactly one of ptp, lin, circ, spline).
@@ -402,14 +404,11 @@ class _Reader(Validator):
 
     def move_limits(self, d: MarkedDict, path: str, limits: Limits, i: int) -> Limits:
         changes: dict[str, Any] = {}
-        if "speed" in d:
-            changes["tool_speed"] = self.number(
-                d, "speed", f"{path}.speed", "m/s", positive=True, move=i
-            )
-        if "acceleration" in d:
-            changes["tool_acceleration"] = self.number(
-                d, "acceleration", f"{path}.acceleration", "m/s^2", positive=True, move=i
-            )
+        for key, name in _MOVE_LIMIT_KEYS:
+            if key in d:
+                changes[name] = self.number(
+                    d, key, f"{path}.{key}", limit_spec(name).unit, positive=True, move=i
+                )
         out = limits.replace(**changes) if changes else limits
         if "velocity_scale" in d:
             f = self.number(
@@ -419,10 +418,7 @@ class _Reader(Validator):
                 raise self.wrong(
                     d, "velocity_scale", f"{path}.velocity_scale", "a number in (0, 1]", f, i
                 )
-            out = out.replace(
-                joint_velocity=np.asarray(out.joint_velocity) * f,
-                joint_velocity_min=np.asarray(out.joint_velocity_min) * f,
-            )
+            out = _scale_limit(out, "joint_velocity", f)
         if "acceleration_scale" in d:
             f = self.number(
                 d, "acceleration_scale", f"{path}.acceleration_scale", "", low=0, high=1, move=i
@@ -436,10 +432,7 @@ class _Reader(Validator):
                     f,
                     i,
                 )
-            out = out.replace(
-                joint_acceleration=np.asarray(out.joint_acceleration) * f,
-                joint_acceleration_min=np.asarray(out.joint_acceleration_min) * f,
-            )
+            out = _scale_limit(out, "joint_acceleration", f)
         return out
 
     # ------------------------------------------------------------------ program
@@ -546,6 +539,12 @@ class _Reader(Validator):
             return fn(robot, T)
         except ArmtrajError as exc:  # pragma: no cover - transform() builds proper transforms
             raise self.fail(doc, key, key, exc.message) from None
+
+
+def _scale_limit(limits: Limits, name: str, factor: float) -> Limits:
+    """``limits`` with both bounds of the limit ``name`` multiplied by ``factor``."""
+    return limits.replace(**{f: np.asarray(getattr(limits, f)) * factor
+                             for f in limit_spec(name).fields})
 
 
 def parse_program(
