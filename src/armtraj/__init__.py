@@ -67,8 +67,10 @@ if TYPE_CHECKING:  # pragma: no cover
         fastest_scaling,
     )
     from armtraj.timing.topp import TimeOptimalResult, solve_time_optimal
-    from armtraj.trajectory import CheckReport, Trajectory, TrajectorySequence, check
+    from armtraj.trajectory.check import CheckReport, check
     from armtraj.trajectory.moves import MoveTrajectory, circ, lin, plan_move, ptp, spline
+    from armtraj.trajectory.sequence import TrajectorySequence
+    from armtraj.trajectory.trajectory import Trajectory
 
 logging.getLogger(__name__).addHandler(logging.NullHandler())
 
