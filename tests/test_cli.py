@@ -163,15 +163,13 @@ def test_simulate_rejects_unknown_controller_before_planning(program, tmp_path, 
 
 
 def test_internal_fault_exits_1(program, monkeypatch, capsys):
-    import armtraj.program.plan as plan_mod
+    import armtraj.program as program_pkg
 
     def broken(*args, **kwargs):
         raise ZeroDivisionError("a bug")
 
-    monkeypatch.setattr(plan_mod, "classic_bounds", broken)
-    path = program.with_name("trap.yaml")
-    path.write_text(PROGRAM.replace("profile: optimal", "profile: trapezoid"))
-    assert main(["check", str(path)]) == 1
+    monkeypatch.setattr(program_pkg, "plan_program", broken)
+    assert main(["check", str(program)]) == 1
     err = capsys.readouterr().err
     assert err.startswith("internal error: ZeroDivisionError: a bug") and "Traceback" not in err
 
@@ -269,3 +267,23 @@ def test_closed_stdout_pipe_is_not_an_error():
     rc = proc.wait(timeout=120)
     assert rc == 0, err
     assert "error" not in err
+
+
+@pytest.mark.parametrize("where", ["before", "after"])
+def test_verbose_logs_the_library_stages_before_or_after_the_command(program, where, capsys):
+    argv = ["check", str(program)]
+    argv = ["-v", *argv] if where == "before" else [*argv, "-v"]
+    assert main(argv) == 0
+    err = capsys.readouterr().err
+    assert "INFO armtraj." in err, err
+    assert main(["check", str(program)]) == 0
+    assert capsys.readouterr().err == ""  # quiet without -v
+
+
+def test_help_shows_every_default(capsys):
+    assert main(["simulate", "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    from armtraj.sim.simulate import SCENARIO_BANDWIDTH_HZ
+
+    assert f"(default: {SCENARIO_BANDWIDTH_HZ}" in text and "(default: 1000.0)" in text
+    assert "--fail-on-miss" in text and "(default: 4096.0)" in text

@@ -205,8 +205,12 @@ class Plan:
         out = []
         for m in self.moves:
             out.append(m.trajectory.check(m.move.limits, dt=step, budget=b))
-            if log.isEnabledFor(logging.DEBUG):
-                log.debug("checked %s: %s", m.move.label, out[-1].summary())
+            if log.isEnabledFor(logging.INFO):
+                rep = out[-1]
+                worst = rep.worst
+                peak = "" if worst is None else f", peak {worst.name} at {worst.ratio:.4f}"
+                log.info("checked %s: %s%s", m.move.label, "OK" if rep.ok else "FAILED", peak)
+                log.debug("%s", rep.summary())
         return out
 
 
@@ -352,8 +356,8 @@ def plan_program(program: Program, *, progress: Progress | None = None,
             )
         )
         t_start += float(traj.duration)
-        if log.isEnabledFor(logging.DEBUG):
-            log.debug("planned %s: %s path, %s time law, %.6g s (%.3g ms)", move.label,
+        if log.isEnabledFor(logging.INFO):
+            log.info("planned %s: %s path, %s time law, %.6g s (%.3g ms)", move.label,
                       type(path).__name__, move.profile.value, traj.duration,
                       1e3 * out[-1].compute_time)
         _require_setpoints(program, out, t_start, budget)

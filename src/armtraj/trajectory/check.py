@@ -155,8 +155,8 @@ class CheckEntry:
 
     @property
     def name(self) -> str:
-        """``quantity`` with the joint, e.g. ``"joint_velocity[2]"``."""
-        return self.quantity if self.joint is None else f"{self.quantity}[{self.joint}]"
+        """``quantity`` with the joint counted from 1, e.g. ``"joint_velocity (joint 2)"``."""
+        return self.quantity if self.joint is None else f"{self.quantity} (joint {self.joint})"
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON-ready dict (``None`` for an unset limit)."""
@@ -247,7 +247,7 @@ class CheckReport:
         for e in lim:
             lines.append(
                 f"  {e.name:<32} ratio {e.ratio:8.4f}  peak {e.value:+.6g} / {e.limit:.6g} "
-                f"{e.unit}  at t = {e.t:.4f} s, s = {e.s:.6g}, move {e.move}"
+                f"{e.unit}  at t = {e.t:.4f} s, s = {e.s:.6g}, move {e.move + 1}"
             )
         return "\n".join(lines)
 
