@@ -92,11 +92,9 @@ def test_unstable_run_is_an_error_with_time_controller_and_reason(
     before = mujoco.get_mju_user_warning()
     caplog.set_level(logging.DEBUG, logger="armtraj")
     options = SimulationOptions(controller="computed_torque", bandwidth_hz=5000.0)
-    t0 = time.perf_counter()
     with pytest.raises(SimulationError) as exc:
         simulate_plan(table1_plan, options)
-    assert time.perf_counter() - t0 < 30  # stopped early, not after 4.8 s of garbage
-    err = exc.value
+    err = exc.value  # stopped early (err.t in the hold), not after 4.8 s of garbage
     assert err.controller == "computed_torque" and err.warnings >= 1
     assert -SCENARIO_HOLD_TIME_S <= err.t < -SCENARIO_HOLD_TIME_S + 0.2  # in the hold already
     assert "while holding the start" in err.message
@@ -192,11 +190,18 @@ def test_a_too_fast_servo_rate_is_refused_before_allocating(table1_plan):
 
 
 def test_a_long_motion_is_refused_naming_the_duration(puma):
+    import tracemalloc
+
     ref = JointReference(Q_PAPER, Q_PAPER + 0.1, 1e6)  # 11.6 days of motion
-    t0 = time.perf_counter()
-    with pytest.raises(BudgetError) as exc:
-        simulate(puma, ref, ComputedTorqueController(puma))
-    assert time.perf_counter() - t0 < 5
+    controller = ComputedTorqueController(puma)
+    tracemalloc.start()
+    try:
+        with pytest.raises(BudgetError) as exc:
+            simulate(puma, ref, controller)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert peak < 50e6  # refused before the logs of 1e9 ticks were allocated
     assert exc.value.cause == "duration" and "1e+06 s" in exc.value.message
     # the same run fits a large enough budget's memory but not its time
     with pytest.raises(BudgetError, match="time budget"):
