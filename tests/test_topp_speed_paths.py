@@ -148,6 +148,7 @@ def test_speed_rows_kernel_equals_generic_rows(seed: int) -> None:
         JointVelocityConstraint,
         PathSamples,
         StageConstraint,
+        ToolPart,
         ToolSpeedConstraint,
     )
 
@@ -169,7 +170,7 @@ def test_speed_rows_kernel_equals_generic_rows(seed: int) -> None:
     scale = 0.125 * (m - 1) ** 2
     ng = grid.size
     for cons in (JointVelocityConstraint(hi, lo), ToolSpeedConstraint(0.7),
-                 ToolSpeedConstraint(1.3, angular=True)):
+                 ToolSpeedConstraint(1.3, part=ToolPart.ANGULAR)):
         got = cons.speed_rows(ps, idx, scale, ng)
         ref = StageConstraint.speed_rows(cons, ps, idx, scale, ng)
         for g, r in zip(got, ref, strict=True):

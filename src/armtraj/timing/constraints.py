@@ -33,11 +33,12 @@ it in :func:`build_constraints`.
 
 from __future__ import annotations
 
+import enum
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple
 
 import numpy as np
 
@@ -59,6 +60,7 @@ __all__ = [
     "StageConstraint",
     "StageRows",
     "ToolAccelerationConstraint",
+    "ToolPart",
     "ToolSpeedConstraint",
     "build_constraints",
 ]
@@ -548,32 +550,60 @@ class JointTorqueConstraint(_JointLimit):
         return r
 
 
-class ToolSpeedConstraint(StageConstraint):
-    """Euclidean norm of the tool-point (or angular) velocity: ``‖p'‖² x <= V²``.
+class ToolPart(enum.Enum):
+    """Which part of the tool's motion a tool-norm constraint bounds."""
+
+    LINEAR = "linear"  # the tool point's velocity or acceleration, m/s or m/s²
+    ANGULAR = "angular"  # the tool's angular velocity or acceleration, rad/s or rad/s²
+
+
+class _ToolNorm(StageConstraint):
+    """What the tool-norm constraints share: the bound, the part of the motion, the registry.
 
     Args:
-        limit: The bound, m/s (rad/s when ``angular``).
-        angular: Limit the angular velocity ω instead of the tool-point velocity.
+        limit: The bound (m/s, m/s² for :attr:`ToolPart.LINEAR`; rad/s, rad/s² for
+            :attr:`ToolPart.ANGULAR`).
+        part: Which part of the tool's motion is bounded.
     """
 
     needs = ("tool",)
+    #: The limit names of the two parts, and the compiled check's kind of the linear part.
+    NAMES: ClassVar[dict[ToolPart, str]]
+    CHECK_KIND: ClassVar[int]
+
+    def __init__(self, limit: float, *, part: ToolPart = ToolPart.LINEAR) -> None:
+        if not isinstance(part, ToolPart):
+            raise ArmtrajError(f"{type(self).__name__}: part must be a ToolPart, got {part!r}",
+                               field="part", value=part)
+        self.limit = float(limit)
+        self.part = part
+        self.angular = part is ToolPart.ANGULAR
+        self.names = (self.NAMES[part],)
 
     @classmethod
     def from_limits(cls, spec: LimitSpec, limits: Limits) -> StageConstraint | None:
-        """The constraint of ``spec`` (its angular form for ``tool_angular_*``), or ``None``."""
+        """The constraint of ``spec`` (its angular part for ``tool_angular_*``), or ``None``."""
         v = float(getattr(limits, spec.name))
         if not math.isfinite(v):
             return None
-        return cls(v, angular=spec.name.startswith("tool_angular"))
+        part = ToolPart.ANGULAR if spec.name == cls.NAMES[ToolPart.ANGULAR] else ToolPart.LINEAR
+        return cls(v, part=part)
 
     def check_kernel(self) -> tuple[Any, ...] | None:
         """``("tool", kind, limit)`` for the compiled dense check."""
-        return ("tool", 0 + int(self.angular), self.limit)
+        return ("tool", self.CHECK_KIND + int(self.angular), self.limit)
 
-    def __init__(self, limit: float, *, angular: bool = False) -> None:
-        self.limit = float(limit)
-        self.angular = angular
-        self.names = ("tool_angular_speed",) if angular else ("tool_speed",)
+
+class ToolSpeedConstraint(_ToolNorm):
+    """Euclidean norm of the tool-point (or angular) velocity: ``‖p'‖² x <= V²``.
+
+    Args:
+        limit: The bound, m/s (rad/s for :attr:`ToolPart.ANGULAR`).
+        part: The tool point's velocity (default) or the angular velocity ω.
+    """
+
+    NAMES = {ToolPart.LINEAR: "tool_speed", ToolPart.ANGULAR: "tool_angular_speed"}
+    CHECK_KIND = 0
 
     @property
     def velocity_type(self) -> bool:
@@ -608,35 +638,19 @@ class ToolSpeedConstraint(StageConstraint):
         return (np.linalg.norm(p1, axis=1) * np.sqrt(np.maximum(x, 0.0)) / self.limit)[:, None]
 
 
-class ToolAccelerationConstraint(StageConstraint):
+class ToolAccelerationConstraint(_ToolNorm):
     """Euclidean norm of the tool-point (or angular) acceleration: ``‖p' u + p'' x‖ <= A``.
 
     An exact ellipse (second-order cone) row in ``(u, x)``; on an arc it contains the
     centripetal part ``ṡ²/r`` through ``p''``.
 
     Args:
-        limit: The bound, m/s² (rad/s² when ``angular``).
-        angular: Limit the angular acceleration instead of the tool-point acceleration.
+        limit: The bound, m/s² (rad/s² for :attr:`ToolPart.ANGULAR`).
+        part: The tool point's acceleration (default) or the angular acceleration.
     """
 
-    needs = ("tool",)
-
-    @classmethod
-    def from_limits(cls, spec: LimitSpec, limits: Limits) -> StageConstraint | None:
-        """The constraint of ``spec`` (its angular form for ``tool_angular_*``), or ``None``."""
-        v = float(getattr(limits, spec.name))
-        if not math.isfinite(v):
-            return None
-        return cls(v, angular=spec.name.startswith("tool_angular"))
-
-    def check_kernel(self) -> tuple[Any, ...] | None:
-        """``("tool", kind, limit)`` for the compiled dense check."""
-        return ("tool", 2 + int(self.angular), self.limit)
-
-    def __init__(self, limit: float, *, angular: bool = False) -> None:
-        self.limit = float(limit)
-        self.angular = angular
-        self.names = ("tool_angular_acceleration",) if angular else ("tool_acceleration",)
+    NAMES = {ToolPart.LINEAR: "tool_acceleration", ToolPart.ANGULAR: "tool_angular_acceleration"}
+    CHECK_KIND = 2
 
     def _d12(self, ps: PathSamples) -> tuple[FloatArray, FloatArray]:
         t = ps.tool
