@@ -15,6 +15,19 @@ from armtraj.robot.model import Drive, Joint, JointKind, LinkInertia, Payload, R
 
 #: The paper's nominal pose qn = (0, 45, -180, 0, 45, 0) deg (section 4), rad.
 Q_PAPER = np.radians([0.0, 45.0, -180.0, 0.0, 45.0, 0.0])
+#: The paper's line (section 4 / Table 1, ../shared/paper/README.md): the tool rotation held
+#: along it and its end points P0 -> P1, m.
+R_PAPER = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+P0 = np.array([0.5963, -0.1500, -0.0144])
+P1 = np.array([0.3963, 0.3500, -0.0144])
+
+
+def pose(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """The ``(4, 4)`` transform of rotation ``R`` and position ``p``."""
+    T = np.eye(4)
+    T[:3, :3] = R
+    T[:3, 3] = p
+    return T
 
 #: The PUMA 560's rated load is 2.5 kg (paper's load-change study); com and inertia at the flange
 #: are a compact block 5 cm out along the flange z axis, slightly off-centre.

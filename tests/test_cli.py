@@ -286,4 +286,6 @@ def test_help_shows_every_default(capsys):
     from armtraj.sim.simulate import SCENARIO_BANDWIDTH_HZ
 
     assert f"(default: {SCENARIO_BANDWIDTH_HZ}" in text and "(default: 1000.0)" in text
-    assert "--fail-on-miss" in text and "(default: 4096.0)" in text
+    from armtraj.budget import DEFAULT_MEMORY_BYTES
+
+    assert "--fail-on-miss" in text and f"(default: {DEFAULT_MEMORY_BYTES / 1024**2})" in text

@@ -19,19 +19,8 @@ from armtraj.path import (
 from armtraj.path.ik_path import quintic_hermite
 from armtraj.spatial import axis_angle_to_matrix
 from armtraj.tolerances import G_P, G_R, KNOT_MIN_SPACING, PATH_RATE_RTOL
-
-# Paper section 4 / Table 1 (and ../shared/paper/README.md).
-QN = np.radians([0.0, 45.0, -180.0, 0.0, 45.0, 0.0])
-R_PAPER = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
-P0 = np.array([0.5963, -0.1500, -0.0144])
-P1 = np.array([0.3963, 0.3500, -0.0144])
-
-
-def pose(R: np.ndarray, p: np.ndarray) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, :3] = R
-    T[:3, 3] = p
-    return T
+from conftest import P0, P1, R_PAPER, pose
+from conftest import Q_PAPER as QN
 
 
 def random_rotation(rng: np.random.Generator) -> np.ndarray:

@@ -26,18 +26,8 @@ from armtraj.timing.classic import (
     cartesian_scaling,
 )
 from armtraj.trajectory import Trajectory, TrajectorySequence
-
-QN = np.radians([0.0, 45.0, -180.0, 0.0, 45.0, 0.0])
-R_PAPER = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
-P0 = np.array([0.5963, -0.1500, -0.0144])
-P1 = np.array([0.3963, 0.3500, -0.0144])
-
-
-def pose(R: np.ndarray, p: np.ndarray) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, :3] = R
-    T[:3, 3] = p
-    return T
+from conftest import P0, P1, R_PAPER, pose
+from conftest import Q_PAPER as QN
 
 
 def away_from(s: np.ndarray, knots: np.ndarray, gap: float) -> np.ndarray:

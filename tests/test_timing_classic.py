@@ -20,16 +20,7 @@ from armtraj.timing.classic import (
     cartesian_scaling,
     fastest_scaling,
 )
-
-P0 = np.array([0.5963, -0.1500, -0.0144])
-P1 = np.array([0.3963, 0.3500, -0.0144])
-
-
-def pose(R, p):
-    T = np.eye(4)
-    T[:3, :3] = R
-    T[:3, 3] = p
-    return T
+from conftest import P0, P1, pose
 
 
 def fd_check(sc, *, avoid=(), h=1e-6) -> None:

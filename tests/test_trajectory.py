@@ -16,19 +16,12 @@ from armtraj.path.cartesian import rotation_angle
 from armtraj.timing.classic import SynchronizedPTP, TimeLaw, TrapezoidScaling, cartesian_scaling
 from armtraj.tolerances import G_P, G_R
 from armtraj.trajectory import CheckReport, Trajectory, TrajectorySequence, time_grid
+from conftest import P0, P1, R_PAPER, pose
+from conftest import Q_PAPER as QN
 
-QN = np.radians([0.0, 45.0, -180.0, 0.0, 45.0, 0.0])
-R_PAPER = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
-P0 = np.array([0.5963, -0.1500, -0.0144])
-P1 = np.array([0.3963, 0.3500, -0.0144])
 V = A = 0.25
 
 
-def pose(R, p):
-    T = np.eye(4)
-    T[:3, :3] = R
-    T[:3, 3] = p
-    return T
 
 
 @pytest.fixture(scope="module")

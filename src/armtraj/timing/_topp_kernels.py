@@ -1,34 +1,7 @@
-"""Compiled passes of the reachability-analysis TOPP solver, and their plain-Python reference.
+"""The compiled kernels of the time-optimal solver, re-exported from one place.
 
-The discretised problem (Pham & Pham, IEEE T-RO 2018, eqs. 6-9) lives on a grid
-``s_0 < ... < s_N``. The state at grid point ``i`` is ``x_i = ṡ²(s_i)`` and the control on
-interval ``i`` is the constant path acceleration ``u_i = s̈``, so ``x_{i+1} = x_i + 2 Δ_i u_i``
-(eq. 4). Each stage ``i`` carries constraint rows in the two unknowns ``(u_i, x_i)``:
-
-* linear rows ``α u + β x ≤ γ`` stored as ``lin[i, r] = (α, β, γ)``;
-* ellipse rows ``‖P u + Q x‖ ≤ A`` stored by their Gram entries
-  ``ell[i, r] = (P·P, P·Q, Q·Q, A²)`` (an exact second-order-cone constraint in 2-D).
-
-For a fixed ``x`` every row bounds ``u`` to an interval, so the stage's feasible ``u`` are
-``[L(x), U(x)]`` with ``L`` convex and ``U`` concave in ``x``; the feasible ``x`` of a stage are
-where the concave function ``g(x) = U(x) - L(x)`` is non-negative, an interval. The kernel
-finds its ends exactly by Newton's method on ``g`` started from the outside of the interval:
-for a concave function the tangent overestimates, so the iterates never cross the end they
-approach and converge monotonically (finitely on piecewise-linear ``g``, quadratically on the
-smooth ellipse parts). A bracketing search is the fallback when Newton stalls (an infinite slope
-at the tip of an ellipse). This is the per-stage 2-variable problem solved exactly, without a
-generic LP library.
-
-Passes:
-
-* backward (eq. 9, controllable sets): ``K_N = {x_N}``;
-  ``K_i = {x : ∃u, rows_i(u, x) and x + 2 Δ_i u ∈ K_{i+1}}``;
-* forward (greedy, eq. 10): ``x_0`` given; ``u_i`` is the largest admissible ``u`` with
-  ``x_i + 2 Δ_i u ∈ K_{i+1}``.
-
-:func:`reach_backward` and :func:`reach_forward` are compiled with Numba; ``*_reference`` are
-independent plain-Python implementations (bracketing searches instead of Newton) that the tests
-compare against.
+The formulation (grid, stage rows, the backward and forward passes, how each stage's interval
+is found exactly) is described in :mod:`~armtraj.timing._topp_passes`.
 
 The kernels are split by concern, each NumPy twin next to its kernel with the suffix
 ``_reference``: :mod:`~armtraj.timing._topp_passes` (the passes, the stage rows, the reference
