@@ -289,3 +289,18 @@ def test_help_shows_every_default(capsys):
     from armtraj.budget import DEFAULT_MEMORY_BYTES
 
     assert "--fail-on-miss" in text and f"(default: {DEFAULT_MEMORY_BYTES / 1024**2})" in text
+
+
+def test_main_in_process_leaves_logging_as_it_found_it(capsys):
+    """main() called from another program restores the loggers and the warnings capture."""
+    import logging
+    import warnings
+
+    lib, pw = logging.getLogger("armtraj"), logging.getLogger("py.warnings")
+    before = (lib.handlers[:], lib.level, pw.handlers[:], pw.level, pw.propagate)
+    show = warnings.showwarning
+    assert main(["-vv", "robots"]) == 0
+    assert main(["check", "no-such-file.yaml"]) == 2
+    assert (lib.handlers, lib.level, pw.handlers, pw.level, pw.propagate) == before
+    assert warnings.showwarning is show
+    capsys.readouterr()

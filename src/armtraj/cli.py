@@ -29,6 +29,7 @@ import signal
 import sys
 import threading
 import traceback
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from types import FrameType
@@ -649,20 +650,38 @@ def _parser() -> _Parser:
     return p
 
 
-def _configure_logging(verbosity: int) -> None:
+def _configure_logging(verbosity: int) -> Callable[[], None]:
+    """Send the library's log to stderr at the level ``-v`` asks for; returns the undo.
+
+    :func:`main` may run inside another program (the tests, a notebook): the undo puts the
+    ``armtraj`` and ``py.warnings`` loggers and the warnings capture back as they were, so no
+    handler outlives the run and writes to a stream that is no longer there.
+    """
     level = logging.WARNING if verbosity <= 0 else logging.INFO if verbosity == 1 else logging.DEBUG
     handler = logging.StreamHandler(sys.stderr)
     handler.setFormatter(logging.Formatter("%(levelname)s %(name)s: %(message)s"))
     root = logging.getLogger("armtraj")
+    pw = logging.getLogger("py.warnings")
+    saved = (root.handlers[:], root.level, pw.handlers[:], pw.level, pw.propagate)
+    show = warnings.showwarning
     root.handlers[:] = [h for h in root.handlers if isinstance(h, logging.NullHandler)]
     root.addHandler(handler)
     # Without -v only errors reach stderr: a user error is the one line main() prints.
     root.setLevel(level if verbosity > 0 else logging.ERROR)
     logging.captureWarnings(True)
-    pw = logging.getLogger("py.warnings")
     pw.handlers[:] = [handler]
     pw.setLevel(logging.WARNING if verbosity > 0 else logging.CRITICAL)
     pw.propagate = False
+
+    def undo() -> None:
+        logging.captureWarnings(False)
+        warnings.showwarning = show
+        root.handlers[:], pw.handlers[:], pw.propagate = saved[0], saved[2], saved[4]
+        root.setLevel(saved[1])
+        pw.setLevel(saved[3])
+        handler.close()
+
+    return undo
 
 
 def _one_line(text: str) -> str:
@@ -714,7 +733,14 @@ def _main(argv: Sequence[str] | None) -> int:
         return int(exc.code or 0) if not isinstance(exc.code, str) else 2
     except (KeyboardInterrupt, Terminated):
         return 130
-    _configure_logging(args.verbose + getattr(args, "verbose_sub", 0))
+    undo_logging = _configure_logging(args.verbose + getattr(args, "verbose_sub", 0))
+    try:
+        return _dispatch(args)
+    finally:
+        undo_logging()
+
+
+def _dispatch(args: argparse.Namespace) -> int:
     func: Callable[[argparse.Namespace], int] = args.func
     try:
         return func(args)
@@ -759,16 +785,31 @@ def _main(argv: Sequence[str] | None) -> int:
 def run() -> NoReturn:
     """The process entry point (``armtraj`` and ``python -m armtraj``): :func:`main`, then exit.
 
-    Before the interpreter shuts down, every object is moved out of the garbage collector's
-    reach (``gc.freeze``): the final collection over the compiled kernels' and the libraries'
-    objects would otherwise add about half a second to every run. Only for a process that ends
-    here; :func:`main` itself leaves the collector alone.
+    The process leaves through ``os._exit`` once the output streams and the log are flushed,
+    without the interpreter's finalisation, for two reasons:
+
+    * CPython remembers a Ctrl-C that ran through a nested ``PyRun_*`` call (extension modules
+      evaluate Python code that way) even after :func:`main` has caught it, and then ends the
+      process by SIGINT at shutdown: the exit code 130 that :func:`main` returned would be lost
+      (seen as ``-2`` by a parent process, now and then, under load).
+    * The final garbage collection over the compiled kernels' and the libraries' objects adds
+      about half a second to every run (``gc.freeze`` keeps the collector away until then).
+
+    Only for a process that ends here; :func:`main` itself leaves the interpreter alone.
     """
     import gc
 
     code = main()
     gc.freeze()
-    sys.exit(code)
+    try:
+        logging.shutdown()
+    finally:
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):  # a closed pipe or stream: nothing more to say
+                pass
+        os._exit(code)
 
 
 if __name__ == "__main__":  # pragma: no cover
