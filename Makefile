@@ -9,20 +9,24 @@ JOBS   ?= 2
 
 .PHONY: demo test bench stress lint clean chromium
 
+# uv installs into the venv (pip brings it): the same releases pip would pick, in ~5 s instead
+# of ~45 s on a 2-core machine (parallel downloads, no per-package resolution round trips).
+INSTALL = $(BIN)/uv pip install -q --python $(BIN)/python
+
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install -q --upgrade pip
+	$(BIN)/python -m pip install -q uv
 
 $(PKG): $(BIN)/python pyproject.toml
-	$(BIN)/python -m pip install -q -e .
+	$(INSTALL) -e .
 	touch $@
 
 $(TESTD): $(PKG)
-	$(BIN)/python -m pip install -q -e '.[test]'
+	$(INSTALL) -e '.[test]'
 	touch $@
 
 $(BENCHD): $(TESTD)
-	$(BIN)/python -m pip install -q -e '.[bench]'
+	$(INSTALL) -e '.[bench]'
 	touch $@
 
 demo: $(PKG)

@@ -9,7 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 FloatArray: TypeAlias = NDArray[np.float64]
 
-__all__ = ["ArrayLike", "FloatArray", "frozen"]
+__all__ = ["ArrayLike", "FloatArray", "frozen", "kernel_input"]
 
 
 def frozen(a: ArrayLike, shape: tuple[int, ...] | None = None) -> FloatArray:
@@ -19,3 +19,15 @@ def frozen(a: ArrayLike, shape: tuple[int, ...] | None = None) -> FloatArray:
         raise ValueError(f"expected shape {shape}, got {arr.shape}")
     arr.setflags(write=False)
     return arr
+
+
+def kernel_input(a: np.ndarray) -> np.ndarray:
+    """A C-contiguous, read-only view of ``a`` (copied only when ``a`` is not contiguous).
+
+    A compiled kernel is compiled once per argument type, and Numba's array type includes the
+    writeable flag: passing every input the kernel only reads through this keeps it at one
+    compilation whatever flags the caller's arrays have.
+    """
+    view = np.ascontiguousarray(a).view()
+    view.setflags(write=False)
+    return view

@@ -50,11 +50,17 @@ BLOCK = 64
 @numba.njit(cache=True)
 def _tool_core(
     q: FloatArray, qd: FloatArray, qdd: FloatArray, F: FloatArray, rev: np.ndarray,
-    off: FloatArray, want_pose: bool, T_out: FloatArray, v_out: FloatArray, w_out: FloatArray,
+    off: FloatArray, T_out: FloatArray, v_out: FloatArray, w_out: FloatArray,
     a_out: FloatArray, al_out: FloatArray,
 ) -> None:  # pragma: no cover - compiled
-    """Tool twist ``(v, ω)`` and acceleration ``(a, α)`` per sample, and the pose if asked."""
+    """Tool twist ``(v, ω)`` and acceleration ``(a, α)`` per sample; the pose too if asked.
+
+    The pose is written unless ``T_out`` is empty. That is read from its length rather than
+    passed as a constant: both public kernels then call one compiled core (a literal flag
+    would compile it twice).
+    """
     n_s, dof = q.shape
+    want_pose = T_out.shape[0] > 0
     # block scratch only (a few tens of kB, whatever the batch size)
     th = np.empty((dof, BLOCK))
     dqv = np.empty((dof, BLOCK))
@@ -240,7 +246,7 @@ def tool_state_kernel(
     """
     n_s = q.shape[0]
     v, w, a, al = np.empty((n_s, 3)), np.empty((n_s, 3)), np.empty((n_s, 3)), np.empty((n_s, 3))
-    _tool_core(q, qd, qdd, F, rev, off, True, T_out, v, w, a, al)
+    _tool_core(q, qd, qdd, F, rev, off, T_out, v, w, a, al)
     for n in range(n_s):
         T_out[n, 3, 0] = 0.0
         T_out[n, 3, 1] = 0.0
@@ -285,7 +291,7 @@ def tool_path_kernel(
         a_out: ``(N, 3)`` output classical linear acceleration ``a`` (``p''``).
         al_out: ``(N, 3)`` output angular acceleration ``α`` (``ω''``).
     """
-    _tool_core(q, qd, qdd, F, rev, off, False, np.empty((0, 4, 4)), v_out, w_out, a_out, al_out)
+    _tool_core(q, qd, qdd, F, rev, off, np.empty((0, 4, 4)), v_out, w_out, a_out, al_out)
 
 
 # Every kernel here calls armtraj.robot._trig_nb: their disk cache is renewed when it changes.

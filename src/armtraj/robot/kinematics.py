@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import numba
 import numpy as np
 
-from armtraj._typing import ArrayLike, FloatArray
+from armtraj._typing import ArrayLike, FloatArray, kernel_input
 from armtraj.robot._kinematics_nb import tool_path_kernel, tool_state_kernel
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -146,7 +146,9 @@ def fk(robot: Robot, q: ArrayLike) -> FloatArray:
     flat = np.ascontiguousarray(qa.reshape(-1, robot.dof))
     ch = robot.chain
     out = np.empty((flat.shape[0], 4, 4))
-    _fk_kernel(flat, ch.C0, ch.C1, ch.C2, ch.revolute, ch.offsets, ch.base, ch.tool, out)
+    _fk_kernel(
+        kernel_input(flat), ch.C0, ch.C1, ch.C2, ch.revolute, ch.offsets, ch.base, ch.tool, out
+    )
     return out.reshape(*lead, 4, 4)
 
 

@@ -42,7 +42,7 @@ from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple
 
 import numpy as np
 
-from armtraj._typing import FloatArray
+from armtraj._typing import FloatArray, kernel_input
 from armtraj.errors import ArmtrajError
 from armtraj.limit_registry import SOLVER_ORDER, LimitSpec
 from armtraj.limits import Limits
@@ -333,7 +333,7 @@ class _JointLimit(StageConstraint):
 
     def __init__(self, hi: FloatArray, lo: FloatArray) -> None:
         finite = np.isfinite(hi) | np.isfinite(lo)
-        self.joints = np.flatnonzero(finite)
+        self.joints = kernel_input(np.flatnonzero(finite))
         self.hi = np.asarray(hi, dtype=float)[self.joints]
         self.lo = np.asarray(lo, dtype=float)[self.joints]
         self.names = tuple(f"{self.kind}[{j + 1}]" for j in self.joints)

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from armtraj._typing import ArrayLike, FloatArray
+from armtraj._typing import ArrayLike, FloatArray, kernel_input
 from armtraj.errors import ArmtrajError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -51,7 +51,7 @@ def check_poses(T: ArrayLike, what: str = "T") -> FloatArray:
             value=arr.shape,
         )
     arr = np.ascontiguousarray(arr)
-    finite, err, det_min = pose_check_kernel(arr.reshape(-1, 4, 4))
+    finite, err, det_min = pose_check_kernel(kernel_input(arr.reshape(-1, 4, 4)))
     if not finite:
         raise ArmtrajError(f"ik: {what} must be finite", field=what)
     if err > 1e-6 or det_min < 0:
@@ -96,7 +96,8 @@ def wrap_into_limits(
     out = np.empty_like(flat)
     inside = np.empty(flat.shape, dtype=np.bool_)
     wrap_limits_kernel(
-        flat, r, robot.q_lower, robot.q_upper, robot.is_revolute, LIMIT_TOL, out, inside
+        kernel_input(flat), kernel_input(r), robot.q_lower, robot.q_upper, robot.is_revolute,
+        LIMIT_TOL, out, inside,
     )
     return out.reshape(qa.shape), inside.reshape(qa.shape)
 

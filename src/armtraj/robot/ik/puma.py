@@ -49,7 +49,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from armtraj._typing import FloatArray, frozen
+from armtraj._typing import FloatArray, frozen, kernel_input
 from armtraj.robot.ik.poses import wrap_pi
 from armtraj.robot.ik.protocol import Branches, Match
 from armtraj.tolerances import ANGLE_EPS, IK_POS_TOL, SINGULAR_TOL
@@ -265,7 +265,7 @@ class PumaSolver:
         slope = np.empty((n, 8))
         miss = np.empty(n)
         closed_form_kernel(
-            np.ascontiguousarray(T), self.binv, self.tinv, np.ascontiguousarray(seed),
+            kernel_input(T), self.binv, self.tinv, kernel_input(seed),
             self.par, q, sing, wfree, slope, miss,
         )
         return Branches(
