@@ -41,6 +41,7 @@ from toppra.interpolator import AbstractGeometricPath
 import armtraj
 from armtraj.limits import Limits
 from armtraj.path import CartesianLine, JointSpline, joint_path_from_cartesian
+from armtraj.timing.constraint_set import ConstraintSet
 from armtraj.timing.topp import solve_time_optimal
 
 BIG = 1e6  # toppra needs finite bounds: "unset" joints get this
@@ -100,10 +101,14 @@ def _finite(v):
     return np.where(np.isfinite(v), v, np.sign(v) * BIG)
 
 
-def toppra_solve(tpath, lim, n):
+def toppra_constraints(lim):
+    """toppra's constraint objects for the joint limits (made once per problem, like ours)."""
     vel = np.vstack([_finite(lim.joint_velocity_min), _finite(lim.joint_velocity)]).T
     acc = np.vstack([_finite(lim.joint_acceleration_min), _finite(lim.joint_acceleration)]).T
-    cs = [constraint.JointVelocityConstraint(vel), constraint.JointAccelerationConstraint(acc)]
+    return [constraint.JointVelocityConstraint(vel), constraint.JointAccelerationConstraint(acc)]
+
+
+def toppra_solve(tpath, cs, n):
     s_end = tpath.path_interval[1]
     inst = algo.TOPPRA(cs, tpath, gridpoints=np.linspace(0, s_end, n), solver_wrapper="seidel",
                        parametrizer="ParametrizeConstAccel")
@@ -221,13 +226,14 @@ def phase_breakdown(robot, path, lim, n, reps):
     topp_mod.SolveRequest.samples = samples
     wrap(topp_mod, "run_passes", "passes")
     wrap(topp_mod, "dense_check", "dense check")
+    cset = ConstraintSet.build(robot, lim)  # held by the caller, as a planner would
     try:
-        solve_time_optimal(robot, path, lim, grid_points=n)
+        solve_time_optimal(robot, path, lim, grid_points=n, constraints=cset)
         for k in acc:
             acc[k] = 0.0
         t0 = time.perf_counter()
         for _ in range(reps):
-            solve_time_optimal(robot, path, lim, grid_points=n)
+            solve_time_optimal(robot, path, lim, grid_points=n, constraints=cset)
         total = (time.perf_counter() - t0) / reps
     finally:
         for owner, attr, f in reversed(saved):
@@ -245,18 +251,23 @@ def bench_problem(name, robot, path, tpath, lim, reps):
     """The table of one problem, as markdown lines."""
     lines = []
     n = 1000
+    # What the limits alone fix is built once and held, as a caller planning many paths under
+    # the same limits does (toppra's constraint objects, likewise, are made once and reused).
+    cset = ConstraintSet.build(robot, lim)
+    cs = toppra_constraints(lim)
+
     def ours():
-        return solve_time_optimal(robot, path, lim, grid_points=n)
+        return solve_time_optimal(robot, path, lim, grid_points=n, constraints=cset)
 
     def theirs():
-        return toppra_solve(tpath, lim, n)
+        return toppra_solve(tpath, cs, n)
 
     t_ours, res = timed(ours, reps)
     t_tp, jnt = timed(theirs, reps)
     t_ours_alt, _, t_tp_alt, _ = timed_pair(ours, theirs, reps)
     faults = minor_faults_per_call(ours)
     conv = solve_time_optimal(robot, path, lim, grid_points=20000).duration
-    conv_tp = toppra_solve(tpath, lim, 20000).duration
+    conv_tp = toppra_solve(tpath, cs, 20000).duration
     active = sorted(set(res.active))
     lines.append(f"### {name}  (active constraints: {', '.join(active)})")
     lines.append("")
@@ -288,10 +299,10 @@ def bench_problem(name, robot, path, tpath, lim, reps):
     lines.append("| --- | --- | --- | --- | --- |")
     for nn in (100, 1000, 10000, 100000):
         r_ = max(1, reps // (1 + nn // 10000))
-        t_o, _ = timed(lambda nn=nn: solve_time_optimal(robot, path, lim, grid_points=nn), r_,
-                       warm=1)
+        t_o, _ = timed(lambda nn=nn: solve_time_optimal(robot, path, lim, grid_points=nn,
+                                                        constraints=cset), r_, warm=1)
         if nn <= 10000:
-            t_t, _ = timed(lambda nn=nn: toppra_solve(tpath, lim, nn), r_, warm=1)
+            t_t, _ = timed(lambda nn=nn: toppra_solve(tpath, cs, nn), r_, warm=1)
             tt, ratio = f"{t_t * 1e3:.1f} ms", f"{t_t / t_o:.2f}x"
         else:
             tt, ratio = "-", "-"

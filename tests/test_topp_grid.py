@@ -87,11 +87,9 @@ def test_constraint_set_is_held_by_the_caller_and_checks_the_robot_each_time() -
     a = topp.solve_time_optimal(puma, path, lim, constraints=cset, grid_points=40)
     b = topp.solve_time_optimal(puma, path, lim, grid_points=40)
     np.testing.assert_array_equal(a.x, b.x)  # the same solve
-    kept = ConstraintSet.of(puma, lim)
-    assert ConstraintSet.of(puma, lim) is kept  # kept with the limits object, built once
-    assert ConstraintSet.of(puma, lim.replace(tool_speed=0.4)) is not kept  # a new object
+    assert not hasattr(lim, "kept")  # nothing derived is cached on the limits object
     with pytest.raises(ArmtrajError, match="need a robot model"):
-        ConstraintSet.of(None, lim)  # the robot checks run on every call
+        ConstraintSet.build(None, lim)
     with pytest.raises(ArmtrajError, match="another Limits"):
         topp.solve_time_optimal(puma, path, lim.replace(tool_speed=0.4), constraints=cset)
     with pytest.raises(ArmtrajError, match="need a robot model"):

@@ -10,7 +10,6 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -205,18 +204,6 @@ class Limits:
             for fld in limit_spec(name).fields:
                 changes[fld] = getattr(self, fld) * k
         return dataclasses.replace(self, **changes)
-
-    @cached_property
-    def kept(self) -> dict[str, Any]:
-        """What other layers build from these limits alone and keep with them, by name.
-
-        The limits are immutable (read-only array copies), so what is derived from them stays
-        valid for the object's life. The one user is the time-optimal solver's constraint set
-        (:meth:`armtraj.timing.constraint_set.ConstraintSet.of`, under ``"constraint_set"``):
-        planning many paths under the same limits builds it once. Not a field: equality,
-        ``replace`` and the copies made by ``scaled`` ignore it.
-        """
-        return {}
 
     def unlimited_joints(self, kind: str = "any") -> tuple[int, ...]:
         """1-based joints without a finite limit of a kind.

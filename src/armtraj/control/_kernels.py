@@ -106,9 +106,10 @@ def slotine_li_feedforward(
     for i in range(n):
         vp[i] = qd[i] + v[i]
         vm[i] = qd[i] - v[i]
-    tau = _dynamics_nb.inverse_dynamics(C, jp, S, P, drv, g0, q, zero, a, True, False)
-    hp = _dynamics_nb.rnea(C, jp, S, P, g0, q, vp, zero, False)
-    hm = _dynamics_nb.rnea(C, jp, S, P, g0, q, vm, zero, False)
+    tau = _dynamics_nb.inverse_dynamics(C, jp, S, P, drv, g0, q, zero, a, np.bool_(True),
+                                        np.bool_(False))  # typed, not literals: one compile
+    hp = _dynamics_nb.rnea(C, jp, S, P, g0, q, vp, zero, np.bool_(False))
+    hm = _dynamics_nb.rnea(C, jp, S, P, g0, q, vm, zero, np.bool_(False))
     for i in range(n):
         tau[i] = tau[i] + 0.25 * (hp[i] - hm[i])
     return tau

@@ -94,7 +94,7 @@ def _adaptive_kernel(
     s = np.empty(n)
     slotine_li_reference(q, qd, qr, qdr, qddr, lam, v, a, s)
     tau = slotine_li_feedforward((C, jp, S, P, drv, g0), q, qd, v, a)
-    Y = _dynamics_nb.payload_regressor(C, jp, S, g0, q, qd, a, v, True)
+    Y = _dynamics_nb.payload_regressor(C, jp, S, g0, q, qd, a, v, np.bool_(True))
     f = _dynamics_nb.friction(drv, qdr)
     for i in range(n):
         t = tau[i] - kd[i] * s[i]

@@ -58,7 +58,7 @@ def _ct_kernel(
 ) -> FloatArray:
     a = np.empty(q.shape[0])
     pd_acceleration(q, qd, qr, qdr, qddr, kp, kd, a)
-    tau = _dynamics_nb.inverse_dynamics(C, jp, S, P, drv, g0, q, qd, a, True, mode == 0)
+    tau = _dynamics_nb.inverse_dynamics(C, jp, S, P, drv, g0, q, qd, a, np.bool_(True), mode == 0)
     if mode == 1:
         tau += _dynamics_nb.friction(drv, qdr)
     saturate_inplace(tau, limit, saturated)

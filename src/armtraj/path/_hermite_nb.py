@@ -15,7 +15,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from armtraj._typing import FloatArray
+from armtraj._typing import FloatArray, kernel_input
 
 __all__ = ["derivative_tables", "hermite_derivatives", "hermite_eval", "hermite_eval_kernel"]
 
@@ -129,10 +129,10 @@ def hermite_derivatives(
     sa = np.ascontiguousarray(s, dtype=float)
     knots = np.ascontiguousarray(s_knots, dtype=float)
     if tab is None:
-        tab = derivative_tables(knots, np.ascontiguousarray(coef, dtype=float))
+        tab = derivative_tables(kernel_input(knots), np.ascontiguousarray(coef, dtype=float))
     n, dof = sa.size, coef.shape[2]
     q, d1, d2, d3 = np.empty((4, n, dof))  # one block
-    hermite_eval_kernel(knots, tab, sa, q, d1, d2, d3)
+    hermite_eval_kernel(kernel_input(knots), kernel_input(tab), sa, q, d1, d2, d3)
     return q, d1, d2, d3
 
 

@@ -41,7 +41,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from armtraj._typing import ArrayLike, FloatArray
+from armtraj._typing import ArrayLike, FloatArray, kernel_input
 from armtraj.errors import ArmtrajError, JointLimitError, SingularityError
 from armtraj.path.base import JointPath, PathSample
 from armtraj.path.cartesian import CartesianPath, rotation_angle
@@ -187,7 +187,7 @@ class CartesianJointPath(JointPath):
         self._coef = quintic_hermite(self.s_knots, self.q_knots, self.dq_knots, self.ddq_knots)
         from armtraj.path._hermite_nb import derivative_tables
 
-        self._tab = derivative_tables(self.s_knots, np.ascontiguousarray(self._coef))
+        self._tab = derivative_tables(kernel_input(self.s_knots), np.ascontiguousarray(self._coef))
         self._tab.setflags(write=False)
         self.dof = self.q_knots.shape[1]
         self.s_end = float(cartesian.s_end)

@@ -144,7 +144,7 @@ def _xmatrix(R: np.ndarray, p: np.ndarray, X: np.ndarray) -> None:
 
 
 @numba.njit(cache=True, inline="always")
-def _base_accel(g0: np.ndarray, gravity: bool) -> np.ndarray:
+def _base_accel(g0: np.ndarray, gravity: bool | np.bool_) -> np.ndarray:
     """Spatial acceleration ``(6,)`` given to the base: ``-g`` with gravity, else zero."""
     a = np.zeros(6)
     if gravity:
@@ -255,7 +255,7 @@ def rnea(
     q: np.ndarray,
     qd: np.ndarray,
     qdd: np.ndarray,
-    gravity: bool,
+    gravity: bool | np.bool_,
 ) -> np.ndarray:
     """Link-frame RNEA for one state; links and payload only. Returns ``(dof,)`` torques."""
     n = q.shape[0]
@@ -347,8 +347,8 @@ def inverse_dynamics(
     q: np.ndarray,
     qd: np.ndarray,
     qdd: np.ndarray,
-    gravity: bool,
-    with_friction: bool,
+    gravity: bool | np.bool_,
+    with_friction: bool | np.bool_,
 ) -> np.ndarray:
     """RNEA plus armature plus (optionally) friction, ``(dof,)``."""
     tau = rnea(C, jp, S, P, g0, q, qd, qdd, gravity)
@@ -431,7 +431,7 @@ def payload_regressor(
     qd: np.ndarray,
     qdd: np.ndarray,
     qr: np.ndarray,
-    gravity: bool,
+    gravity: bool | np.bool_,
 ) -> np.ndarray:
     """Payload regressor ``(dof, 10)`` in the Slotine-Li form (``qr`` the reference velocity).
 

@@ -3,11 +3,10 @@
 :meth:`ConstraintSet.build` turns the limits into the time-optimal solver's stage constraints
 (one per set limit of the registry, :data:`armtraj.limit_registry.LIMITS`), the names of the
 checked quantities, the robot-derived terms they need and the description of the compiled
-dense check. A caller holds it and passes it (``solve_time_optimal(..., constraints=cset)``);
-without one, the solver uses :meth:`ConstraintSet.of`, the set kept with the limits object
-(:attr:`armtraj.limits.Limits.kept`), so planning many paths under the same limits builds it
-once either way (a build is about 0.1 ms, some 5 % of a solve at N = 1000). There is no
-module-level cache.
+dense check. A caller that solves many paths under the same limits builds it once and passes
+it (``solve_time_optimal(..., constraints=cset)``); without one, each solve builds its own
+(about 0.1 ms, some 5 % of a solve at N = 1000). Nothing is cached, neither on the limits
+object nor in a module: whoever holds the set decides how long it lives.
 """
 
 from __future__ import annotations
@@ -17,7 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from armtraj._typing import FloatArray
+from armtraj._typing import FloatArray, kernel_input
 from armtraj.errors import ArmtrajError
 from armtraj.limit_registry import SOLVER_ORDER, LimitSpec
 from armtraj.limits import Limits
@@ -74,10 +73,13 @@ class CompiledCheck:
                 off[desc[0]] = col
             col += len(c.names)
         none = (empty_i, empty_f, empty_f)
-        return cls(*joint.get("joint_velocity", none), *joint.get("joint_acceleration", none),
-                   np.asarray(kinds, np.int64), np.asarray(lims, float),
-                   np.asarray([off["joint_velocity"], off["joint_acceleration"], *offs],
-                              np.int64), col)
+        arrays = (*joint.get("joint_velocity", none), *joint.get("joint_acceleration", none),
+                  np.asarray(kinds, np.int64), np.asarray(lims, float),
+                  np.asarray([off["joint_velocity"], off["joint_acceleration"], *offs], np.int64))
+        # read-only, whatever the constraints hold: the check kernel is compiled for one type
+        jv, jv_hi, jv_lo, ja, ja_hi, ja_lo, kinds_a, lims_a, offs_a = (kernel_input(a)
+                                                                         for a in arrays)
+        return cls(jv, jv_hi, jv_lo, ja, ja_hi, ja_lo, kinds_a, lims_a, offs_a, col)
 
 
 @dataclass(frozen=True)
@@ -124,27 +126,6 @@ class ConstraintSet:
         offsets.setflags(write=False)
         return cls(limits, cons, tuple(n for c in cons for n in c.names), offsets,
                    tuple(needs), CompiledCheck.of(cons), any(c.needs for c in cons))
-
-    @classmethod
-    def of(cls, robot: Robot | None, limits: Limits) -> ConstraintSet:
-        """The set of ``limits`` built once and kept with them (:attr:`Limits.kept`).
-
-        The checks against ``robot`` (:meth:`require`) run on every call.
-
-        Args:
-            robot: The robot model (``None`` for joint limits only).
-            limits: The limits.
-
-        Raises:
-            ArmtrajError: A tool or torque limit without a robot, or the dofs differ.
-        """
-        kept = limits.kept.get("constraint_set")
-        if isinstance(kept, ConstraintSet):
-            kept.require(robot)
-            return kept
-        cset = cls.build(robot, limits)
-        limits.kept["constraint_set"] = cset
-        return cset
 
     def require(self, robot: Robot | None) -> None:
         """Check that the set can be used with ``robot`` (the checks of :meth:`build`).

@@ -135,8 +135,8 @@ def solve_time_optimal(
         backend: The compiled kernel or the plain-Python reference.
         constraints: The constraint set of ``limits``
             (:meth:`~armtraj.timing.constraint_set.ConstraintSet.build` of this very object),
-            held by a caller; default: the set kept with ``limits``
-            (:meth:`~armtraj.timing.constraint_set.ConstraintSet.of`, built on first use).
+            held by a caller that solves many paths under the same limits; default: built for
+            this call (about 0.1 ms).
 
     Returns:
         A :class:`TimeOptimalResult`.

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from armtraj._typing import FloatArray
+from armtraj._typing import FloatArray, kernel_input
 from armtraj.timing import _topp_kernels as K
 from armtraj.timing.constraint_set import CompiledCheck
 from armtraj.timing.constraints import PathSamples
@@ -150,7 +150,8 @@ def _dense_check_compiled(chk: CompiledCheck, pb: DiscreteProblem, x: FloatArray
         p1 = p2 = w1 = w2 = np.zeros((0, 3))
     return K.dense_check_simple(
         np.ascontiguousarray(rows, dtype=np.int64), pb.idx, pb.tau, pb.delta,
-        np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(u, dtype=float), grid_ends,
+        kernel_input(np.asarray(x, dtype=float)), kernel_input(np.asarray(u, dtype=float)),
+        grid_ends,
         np.ascontiguousarray(ps.dq), np.ascontiguousarray(ps.ddq),
         chk.jv, chk.jv_hi, chk.jv_lo, chk.ja, chk.ja_hi, chk.ja_lo,
         p1, p2, w1, w2, chk.tool_kind, chk.tool_lim, chk.offsets, chk.G,

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from armtraj._typing import FloatArray
+from armtraj._typing import FloatArray, kernel_input
 from armtraj.limits import Limits
 from armtraj.timing import _topp_kernels as K
 from armtraj.timing.constraint_set import ConstraintSet
@@ -86,7 +86,7 @@ def point_layout(grid: FloatArray, c: int) -> tuple[FloatArray, np.ndarray, Floa
     (compiled: :func:`armtraj.timing._topp_kernels.point_layout`).
     """
     tau = np.linspace(0.0, 1.0, c)
-    pts, idx = K.point_layout(np.ascontiguousarray(grid, dtype=float), tau)
+    pts, idx = K.point_layout(kernel_input(np.asarray(grid, dtype=float)), tau)
     idx.setflags(write=False)
     tau.setflags(write=False)
     return pts, idx, tau
@@ -102,8 +102,8 @@ class SolveRequest:
         sd_start: Path speed at the start, >= 0.
         sd_end: Path speed at the end, >= 0.
         m: Samples per interval (both ends included, >= 3).
-        cset: The constraint set of ``limits`` (default: :meth:`ConstraintSet.of`, the one kept
-            with the limits).
+        cset: The constraint set of ``limits`` held by the caller (default: built here,
+            :meth:`ConstraintSet.build`).
 
     Raises:
         ArmtrajError: The limits need a robot, or the dofs differ.
@@ -119,7 +119,7 @@ class SolveRequest:
         self.sd_end = sd_end
         self.m = m
         if cset is None:
-            cset = ConstraintSet.of(robot, limits)
+            cset = ConstraintSet.build(robot, limits)
         else:
             cset.require(robot)
         self.cset = st = cset
@@ -331,7 +331,7 @@ def initial_grid(s_end: float, n: int, grade_start: bool, grade_end: bool,
     kn: FloatArray = (np.zeros(0) if knots is None
                       else np.ascontiguousarray(knots, dtype=np.float64).ravel())
     # a knot closer than 1e-3 of a cell to a grid point moves that grid point instead (compiled)
-    return K.merge_grid(g, kn, _GRADE_FRACTIONS, grade_start, grade_end)
+    return K.merge_grid(g, kernel_input(kn), _GRADE_FRACTIONS, grade_start, grade_end)
 
 
 def initial_grid_readonly(s_end: float, n: int, grade_start: bool, grade_end: bool,

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from armtraj._typing import FloatArray
+from armtraj._typing import FloatArray, kernel_input
 from armtraj.errors import InfeasibleError
 from armtraj.timing import _topp_kernels as K
 from armtraj.timing.base import ScalingSample, TimeScaling
@@ -42,7 +42,7 @@ class TimeOptimalScaling(TimeScaling):
         self.u = np.asarray(u, dtype=float)
         # x clipped at 0, ṡ and the time of every grid point (dt = 2 Δ / (ṡ_i + ṡ_{i+1}))
         self.x, self.sd_grid, self.t_grid, i = K.scaling_times(
-            self.grid, np.ascontiguousarray(x, dtype=float))
+            kernel_input(self.grid), kernel_input(np.asarray(x, dtype=float)))
         if i >= 0:
             raise InfeasibleError(
                 f"time-optimal: the path speed is 0 on the whole interval s = [{self.grid[i]:.6g}, "

@@ -14,7 +14,7 @@ import math
 import numba
 import numpy as np
 
-from armtraj._typing import FloatArray
+from armtraj._typing import FloatArray, kernel_input
 from armtraj.robot.ik.poses import TWO_PI, wrap_pi
 
 __all__ = ["chosen_columns", "select_continuous", "select_continuous_reference"]
@@ -118,7 +118,8 @@ def select_continuous(
     """
     out = np.empty((cand.shape[0], cand.shape[2]))
     _select_kernel(
-        cand, free, slope, np.asarray(q0, float), rev, int(free_joint), int(coupled_joint), out
+        cand, free, slope, np.asarray(q0, float), kernel_input(rev), int(free_joint),
+        int(coupled_joint), out,
     )
     return out
 

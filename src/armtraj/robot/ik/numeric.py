@@ -23,7 +23,7 @@ import numba
 import numpy as np
 
 from armtraj._kernel_cache import depends_on
-from armtraj._typing import ArrayLike, FloatArray
+from armtraj._typing import ArrayLike, FloatArray, kernel_input
 from armtraj.errors import ArmtrajError
 from armtraj.robot import kinematics
 from armtraj.robot.ik.errors import limit_error, not_converged_error, singular_error
@@ -347,8 +347,8 @@ def run_batch(
     lo = np.array(robot.q_lower) if bounded else np.full(robot.dof, -np.inf)
     hi = np.array(robot.q_upper) if bounded else np.full(robot.dof, np.inf)
     first_fail = _lm_kernel(
-        np.ascontiguousarray(T),
-        np.ascontiguousarray(seeds),
+        kernel_input(T),
+        kernel_input(seeds),
         chain,
         *_robot_arrays(robot),  # type: ignore[call-arg, arg-type]
         lo,
