@@ -62,7 +62,7 @@ def test_plan_writes_every_output_and_they_agree(program, tmp_path, capsys):
     ref = plan.trajectory.sample(t)
     np.testing.assert_allclose(rows[:, 1:7], ref.q, atol=1e-9)
     np.testing.assert_allclose(rows[:, 7:13], ref.qd, atol=1e-8)
-    np.testing.assert_allclose(rows[:, 19:22], ref.T_base_tool[:, :3, 3], atol=1e-9)
+    np.testing.assert_allclose(rows[:, 19:22], ref.T_world_tool[:, :3, 3], atol=1e-9)
     # Boundary states: at rest at both ends, at the programmed start and end.
     np.testing.assert_allclose(rows[0, 1:7], np.radians([0, 45, -180, 0, 45, 0]), atol=1e-9)
     np.testing.assert_allclose(rows[-1, 1:7], np.radians([10, 40, -170, 0, 50, 0]), atol=1e-9)

@@ -70,7 +70,7 @@ def test_paper_table1_line_is_straight_held_and_within_the_limits():
     plan = plan_program(read_program(Path(EXAMPLES[0]).with_name("paper_table1.yaml")))
     t = np.linspace(0.0, plan.duration, 2001)
     smp = plan.trajectory.sample(t)
-    p = smp.T_base_tool[:, :3, 3]
+    p = smp.T_world_tool[:, :3, 3]
     # Paper section 4: from FK(qn) = (0.5963, -0.1501, -0.0144) to P1 = (0.3963, 0.35, -0.0144).
     np.testing.assert_allclose(p[0], [0.5963, -0.1501, -0.0144], atol=1e-4)
     np.testing.assert_allclose(p[-1], [0.3963, 0.3500, -0.0144], atol=1e-9)
@@ -78,7 +78,7 @@ def test_paper_table1_line_is_straight_held_and_within_the_limits():
     off = (p - p[0]) - np.outer((p - p[0]) @ d, d)
     assert np.max(np.linalg.norm(off, axis=1)) <= plan.program.g_p
     np.testing.assert_allclose(
-        smp.T_base_tool[:, :3, :3], smp.T_base_tool[:1, :3, :3].repeat(t.size, 0), atol=1e-3
+        smp.T_world_tool[:, :3, :3], smp.T_world_tool[:1, :3, :3].repeat(t.size, 0), atol=1e-3
     )
     lim = plan.program.limits
     assert np.max(np.linalg.norm(smp.twist[:, :3], axis=1)) <= 0.25 * (1 + LIMIT_RTOL)

@@ -92,8 +92,8 @@ def check_joint_path(
     q = jp.evaluate(s).q
     true = path.evaluate(s)
     Tq = robot.fk(q)
-    e_p = np.linalg.norm(Tq[:, :3, 3] - true.T_base_tool[:, :3, 3], axis=1)
-    e_r = rotation_angle(Tq, true.T_base_tool)
+    e_p = np.linalg.norm(Tq[:, :3, 3] - true.T_world_tool[:, :3, 3], axis=1)
+    e_r = rotation_angle(Tq, true.T_world_tool)
     assert e_p.max() <= G_P, f"{path.kind}: position error {e_p.max():.3g} m > {G_P}"
     assert e_r.max() <= G_R, f"{path.kind}: orientation error {e_r.max():.3g} rad > {G_R}"
     assert np.all(robot.within_limits(q))

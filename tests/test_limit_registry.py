@@ -27,7 +27,10 @@ def test_every_entry_resolves_in_every_layer() -> None:
 
     puma = armtraj.load_robot("puma560")
     for spec in LIMITS:
-        assert issubclass(spec.constraint_class(), StageConstraint), spec.name
+        cls = spec.constraint_class()
+        # the joint jerk is checked only: the second-order solver has no constraint for it
+        assert (cls is None) == (spec.name == "joint_jerk"), spec.name
+        assert cls is None or issubclass(cls, StageConstraint), spec.name
         if spec.robot_attr is not None:
             assert getattr(puma, spec.robot_attr).shape == (6,)
         assert Limits.unit(spec.name) == spec.unit
@@ -35,12 +38,12 @@ def test_every_entry_resolves_in_every_layer() -> None:
             assert Limits.unit(spec.name + "_min") == spec.unit
     assert [s.name for s in SOLVER_ORDER] == [
         "joint_velocity", "tool_speed", "tool_angular_speed", "joint_acceleration",
-        "tool_acceleration", "tool_angular_acceleration", "joint_torque"]
+        "tool_acceleration", "tool_angular_acceleration", "joint_jerk", "joint_torque"]
     assert program_keys() == (
         "joint_velocity", "joint_velocity_deg_s", "joint_acceleration",
         "joint_acceleration_deg_s2", "joint_torque", "tool_speed", "tool_acceleration",
         "tool_angular_speed", "tool_angular_speed_deg_s", "tool_angular_acceleration",
-        "tool_angular_acceleration_deg_s2")
+        "tool_angular_acceleration_deg_s2", "joint_jerk", "joint_jerk_deg_s3")
     with pytest.raises(ArmtrajError, match="no limit named"):
         limit_spec("joint_snap")
 

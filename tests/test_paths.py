@@ -57,7 +57,7 @@ def check_cartesian_derivatives(path, s: np.ndarray, h: float = 1e-6) -> None:
     T0 = path.evaluate_pose(s)
     dp_fd = (Tp[:, :3, 3] - Tm[:, :3, 3]) / (2 * h)
     ddp_fd = (path.evaluate(s + h).dp - path.evaluate(s - h).dp) / (2 * h)
-    np.testing.assert_allclose(T0, smp.T_base_tool)
+    np.testing.assert_allclose(T0, smp.T_world_tool)
     np.testing.assert_allclose(smp.dp, dp_fd, atol=1e-8)
     np.testing.assert_allclose(smp.ddp, ddp_fd, atol=1e-7 * max(1.0, np.abs(smp.ddp).max()))
     # ω from R(s+h) R(s-h)ᵀ ≈ I + 2h [ω]×
@@ -116,10 +116,10 @@ def test_pure_reorientation_parameterised_by_angle() -> None:
     assert lin.s_end == pytest.approx(rotation_angle(R0, R1), abs=1e-14)
     s = np.linspace(0, lin.s_end, 30)
     smp = lin.evaluate(s)
-    np.testing.assert_allclose(smp.T_base_tool[:, :3, 3], np.broadcast_to(p, (30, 3)))
+    np.testing.assert_allclose(smp.T_world_tool[:, :3, 3], np.broadcast_to(p, (30, 3)))
     np.testing.assert_allclose(np.linalg.norm(smp.omega, axis=1), 1.0, rtol=1e-14)
     np.testing.assert_allclose(smp.dp, 0.0)
-    np.testing.assert_allclose(rotation_angle(R0, smp.T_base_tool), s, atol=1e-12)
+    np.testing.assert_allclose(rotation_angle(R0, smp.T_world_tool), s, atol=1e-12)
     check_cartesian_derivatives(lin, s[1:-1])
 
 

@@ -47,7 +47,7 @@ def random_motion(rng, n=50):
         q=q,
         qd=rng.normal(size=(n, 6)),
         qdd=rng.normal(size=(n, 6)),
-        T_base_tool=T,
+        T_world_tool=T,
         twist=rng.normal(size=(n, 6)),
         accel=rng.normal(size=(n, 6)),
         tau=rng.normal(size=(n, 6)),
@@ -68,8 +68,8 @@ def test_csv_columns_and_quaternion_against_scipy(tmp_path):
     np.testing.assert_allclose(table[:, 0], data.t, rtol=1e-9)
     np.testing.assert_allclose(table[:, 1:7], data.q, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(table[:, 13:19], data.qdd, rtol=1e-9, atol=1e-12)
-    np.testing.assert_allclose(table[:, 19:22], data.T_base_tool[:, :3, 3], rtol=1e-9, atol=1e-12)
-    ref = Rotation.from_matrix(data.T_base_tool[:, :3, :3]).as_quat(scalar_first=True)
+    np.testing.assert_allclose(table[:, 19:22], data.T_world_tool[:, :3, 3], rtol=1e-9, atol=1e-12)
+    ref = Rotation.from_matrix(data.T_world_tool[:, :3, :3]).as_quat(scalar_first=True)
     ref *= np.sign(ref[:, :1])  # the file's canonical sign w >= 0
     np.testing.assert_allclose(table[:, 22:], ref, atol=1e-9)
 

@@ -111,7 +111,7 @@ def test_ros2_numbers_yaml_would_read_as_strings_are_written_as_floats(tmp_path)
         q=q,
         qd=q,
         qdd=q,
-        T_base_tool=np.tile(np.eye(4), (n, 1, 1)),
+        T_world_tool=np.tile(np.eye(4), (n, 1, 1)),
         twist=np.zeros((n, 6)),
         accel=np.zeros((n, 6)),
     )

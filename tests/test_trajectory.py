@@ -47,8 +47,8 @@ def test_paper_line_duration_and_speed_peak(puma, paper_lin) -> None:
     assert np.linalg.norm(smp.accel[:, :3], axis=1).max() == pytest.approx(A, rel=1e-6)
     # Every sample within g_p of the line, orientation held within g_r.
     lin = paper_lin.path.cartesian
-    assert lin.position_deviation(smp.T_base_tool[:, :3, 3]).max() < G_P
-    assert rotation_angle(R_PAPER, smp.T_base_tool).max() < G_R
+    assert lin.position_deviation(smp.T_world_tool[:, :3, 3]).max() < G_P
+    assert rotation_angle(R_PAPER, smp.T_world_tool).max() < G_R
     rep = paper_lin.check(Limits(dof=6, tool_speed=V, tool_acceleration=A))
     assert rep.ok, rep.summary()
     assert rep.get("tool_speed").ratio == pytest.approx(1.0, abs=1e-6)
@@ -69,8 +69,8 @@ def test_boundary_states(puma, paper_lin) -> None:
     d = (P1 - P0) / np.linalg.norm(P1 - P0)
     np.testing.assert_allclose(smp.accel[:, :3], np.array([A * d, -A * d]), atol=1e-7)
     np.testing.assert_allclose(smp.twist, 0.0, atol=1e-15)
-    np.testing.assert_allclose(smp.T_base_tool[0, :3, 3], P0, atol=1e-9)
-    np.testing.assert_allclose(smp.T_base_tool[1, :3, 3], P1, atol=1e-9)
+    np.testing.assert_allclose(smp.T_world_tool[0, :3, 3], P0, atol=1e-9)
+    np.testing.assert_allclose(smp.T_world_tool[1, :3, 3], P1, atol=1e-9)
     np.testing.assert_allclose(smp.t, [0.0, T])
     # beyond the ends the end states are held
     out = paper_lin.sample([-1.0, T + 1.0])
@@ -86,7 +86,7 @@ def test_chain_rule_against_finite_differences(puma, paper_lin) -> None:
     np.testing.assert_allclose(a.qd, (p.q - m.q) / (2 * h), atol=1e-8)
     np.testing.assert_allclose(a.qdd, (p.qd - m.qd) / (2 * h), atol=1e-7)
     np.testing.assert_allclose(
-        a.twist[:, :3], (p.T_base_tool[:, :3, 3] - m.T_base_tool[:, :3, 3]) / (2 * h), atol=1e-9
+        a.twist[:, :3], (p.T_world_tool[:, :3, 3] - m.T_world_tool[:, :3, 3]) / (2 * h), atol=1e-9
     )
     np.testing.assert_allclose(a.accel, (p.twist - m.twist) / (2 * h), atol=1e-7)
 
@@ -97,7 +97,7 @@ def test_setpoints_include_the_end(paper_lin) -> None:
         assert sp.t[0] == 0.0 and sp.t[-1] == paper_lin.duration
         np.testing.assert_allclose(np.diff(sp.t[:-1]), period, rtol=1e-9)
         assert 0 < sp.t[-1] - sp.t[-2] <= period * (1 + 1e-9)
-        assert sp.q.shape == (sp.t.size, 6) and sp.T_base_tool.shape == (sp.t.size, 4, 4)
+        assert sp.q.shape == (sp.t.size, 6) and sp.T_world_tool.shape == (sp.t.size, 4, 4)
     with pytest.raises(ArmtrajError, match="time step"):
         paper_lin.setpoints(0.0)
     g = time_grid(1.0, 0.25)
@@ -239,11 +239,11 @@ def test_circ_trajectory_on_circle_via_and_target(puma) -> None:
     jp = joint_path_from_cartesian(puma, arc, QN, move=0)
     tr = Trajectory(puma, jp, cartesian_scaling(arc, speed=V, acceleration=A, angular_speed=1.0))
     sp = tr.setpoints(1e-3)
-    p = sp.T_base_tool[:, :3, 3]
+    p = sp.T_world_tool[:, :3, 3]
     assert arc.position_deviation(p).max() < G_P
     assert np.linalg.norm(p - via, axis=1).min() < G_P
-    np.testing.assert_allclose(sp.T_base_tool[-1], T1, atol=G_P)
-    assert rotation_angle(sp.T_base_tool[-1], T1) < G_R
+    np.testing.assert_allclose(sp.T_world_tool[-1], T1, atol=G_P)
+    assert rotation_angle(sp.T_world_tool[-1], T1) < G_R
     np.testing.assert_allclose(sp.twist[[0, -1]], 0.0, atol=1e-12)
     rep = tr.check(Limits(dof=6, tool_speed=V, tool_acceleration=A, tool_angular_speed=1.0))
     assert rep.ok, rep.summary()
@@ -267,7 +267,7 @@ def test_move_builders_chain_into_a_sequence(puma) -> None:
     tool = Limits(dof=6, tool_speed=V, tool_acceleration=A)
     rep = seq.check([lim, tool, tool])
     assert rep.ok, rep.summary()
-    np.testing.assert_allclose(seq.sample(seq.duration).T_base_tool[0], T2, atol=G_P)
+    np.testing.assert_allclose(seq.sample(seq.duration).T_world_tool[0], T2, atol=G_P)
     # the builders compose the same parts as the structured API
     jp = joint_path_from_cartesian(puma, CartesianLine(T1, goal), m0.q_end)
     np.testing.assert_allclose(m1.path.q_knots, jp.q_knots)
@@ -310,7 +310,7 @@ def test_tool_states_and_check_peaks_agree_with_mujoco(puma) -> None:
     smp = tr.sample(np.linspace(0.0, tr.duration, 9))
     for k in range(9):
         p, tw, ac = mujoco_tool(smp.q[k], smp.qd[k], smp.qdd[k])
-        np.testing.assert_allclose(p, smp.T_base_tool[k, :3, 3], atol=1e-12)
+        np.testing.assert_allclose(p, smp.T_world_tool[k, :3, 3], atol=1e-12)
         np.testing.assert_allclose(tw, smp.twist[k], atol=1e-12)
         np.testing.assert_allclose(ac, smp.accel[k], atol=1e-10)
     rep = tr.check(Limits(dof=6, tool_speed=V, tool_acceleration=A, tool_angular_speed=0.4))
@@ -366,7 +366,7 @@ def test_a_trajectory_without_a_robot_gives_the_joints(puma) -> None:
     np.testing.assert_array_equal(st.t, t)
     np.testing.assert_array_equal(alone.q_end, QN + 0.3)
     assert not st.has_robot
-    for name, what in (("T_base_tool", "pose"), ("twist", "twist"), ("accel", "acceleration")):
+    for name, what in (("T_world_tool", "pose"), ("twist", "twist"), ("accel", "acceleration")):
         with pytest.raises(ArmtrajError, match=f"the tool {what} needs a robot"):
             getattr(st, name)
     with pytest.raises(ArmtrajError, match="needs a robot"):
@@ -386,12 +386,12 @@ def test_at_time_of_a_scalar_and_of_an_array(puma, paper_lin) -> None:
     one = paper_lin.at_time(0.4)
     many = paper_lin(np.array([0.0, 0.4, T]))
     assert one.q.shape == (6,) and one.qddd.shape == (6,)
-    assert one.T_base_tool.shape == (4, 4) and one.twist.shape == (6,) and one.accel.shape == (6,)
+    assert one.T_world_tool.shape == (4, 4) and one.twist.shape == (6,) and one.accel.shape == (6,)
     assert isinstance(one.t, float) and isinstance(one.s, float) and one.move == 0
-    assert many.q.shape == (3, 6) and many.T_base_tool.shape == (3, 4, 4)
+    assert many.q.shape == (3, 6) and many.T_world_tool.shape == (3, 4, 4)
     assert many.twist.shape == (3, 6) and many.accel.shape == (3, 6)
     smp = paper_lin.sample([0.4])
-    for name in ("q", "qd", "qdd", "qddd", "T_base_tool", "twist", "accel"):
+    for name in ("q", "qd", "qdd", "qddd", "T_world_tool", "twist", "accel"):
         np.testing.assert_array_equal(getattr(one, name), getattr(smp, name)[0])
         np.testing.assert_array_equal(getattr(many, name)[1], getattr(smp, name)[0])
     assert one.s == pytest.approx(float(smp.s[0]), abs=0.0)
@@ -415,7 +415,7 @@ def test_a_sequence_at_a_time_with_and_without_a_robot(puma) -> None:
     st = seq.at_time(t)
     np.testing.assert_array_equal(st.move, [0, 1, 1, 2])
     smp = seq.sample(t)
-    for name in ("q", "qd", "qdd", "qddd", "T_base_tool", "twist", "accel", "s"):
+    for name in ("q", "qd", "qdd", "qddd", "T_world_tool", "twist", "accel", "s"):
         np.testing.assert_array_equal(getattr(st, name), getattr(smp, name))
     one = seq(d[0])
     assert one.move == 1 and one.q.shape == (6,)

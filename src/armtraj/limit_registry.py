@@ -12,10 +12,10 @@ One :class:`LimitSpec` per limited quantity names it and says where it lives in 
   ``torque`` (URDF ``effort``) is ``joint_torque``: one quantity, the prefix says where it sits);
 * the time-optimal solver (``armtraj.timing.constraint_set``): ``constraint``, the
   :class:`~armtraj.timing.constraints.StageConstraint` that enforces it, built by its
-  ``from_limits(spec, limits)``;
+  ``from_limits(spec, limits)``; ``None`` for a limit the (second-order) solver cannot shape
+  the motion to, which it then refuses by name when the limit is set (the joint jerk);
 * the dense check (``armtraj.trajectory.check``): ``sample``, the attribute of the check's
-  samples the bound applies to (``qd``, ``qdd``, ``tau``, ``tool_speed``, ...; a future
-  ``joint_jerk`` reads ``qddd``);
+  samples the bound applies to (``qd``, ``qdd``, ``jerk``, ``tau``, ``tool_speed``, ...);
 * the figures and the report: ``label``.
 
 :data:`LIMITS` is in the order of the fields of :class:`~armtraj.limits.Limits` (and of the
@@ -76,7 +76,8 @@ class LimitSpec:
         joint_key: The per-joint key of the robot file for it (``"velocity"``), or ``None``.
         constraint: ``"module:Class"`` of the stage constraint that enforces it in the
             time-optimal solver (resolved on first use, so this module imports no solver code),
-            or the class itself.
+            the class itself, or ``None`` when the solver cannot enforce it (it refuses the
+            limit by name when it is set).
         sample: Attribute of the dense check's samples the bound applies to (``"qd"``:
             ``(N, dof)`` for a joint limit, ``(N,)`` norms for a norm limit).
         label: Plot and report label, without unit (``"joint velocity"``).
@@ -89,7 +90,7 @@ class LimitSpec:
     kind: LimitKind
     unit: str
     order: int
-    constraint: str | type
+    constraint: str | type | None
     sample: str
     label: str
     prismatic_unit: str | None = None
@@ -110,12 +111,12 @@ class LimitSpec:
         return (self.name,) if self.deg_key is None else (self.name, self.deg_key)
 
     def constraint_class(self) -> Any:
-        """The stage-constraint class (``constraint`` resolved, once per entry)."""
+        """The stage-constraint class (``constraint`` resolved, once per entry), or ``None``."""
         return self._constraint_class
 
     @cached_property
     def _constraint_class(self) -> Any:
-        if isinstance(self.constraint, type):
+        if self.constraint is None or isinstance(self.constraint, type):
             return self.constraint
         mod, _, cls = self.constraint.partition(":")
         return getattr(importlib.import_module(mod), cls)
@@ -146,6 +147,9 @@ LIMITS: tuple[LimitSpec, ...] = (
               _C + "ToolAccelerationConstraint", "tool_angular_acceleration",
               "tool angular acceleration", deg_key="tool_angular_acceleration_deg_s2",
               deg_unit="deg/s^2"),
+    # Checked everywhere; the second-order solver cannot shape a motion to it (constraint None).
+    LimitSpec("joint_jerk", LimitKind.JOINT, "rad/s^3", 3, None, "jerk", "joint jerk",
+              prismatic_unit="m/s^3", deg_key="joint_jerk_deg_s3", deg_unit="deg/s^3"),
 )
 
 

@@ -78,6 +78,11 @@ class Limits:
         tool_acceleration: Bound on the norm of the tool-point acceleration, m/s².
         tool_angular_speed: Bound on the norm of the tool angular velocity, rad/s.
         tool_angular_acceleration: Bound on the norm of the tool angular acceleration, rad/s².
+        joint_jerk: Upper joint jerk bound, rad/s³ (m/s³ for prismatic joints), > 0. The dense
+            check verifies it (a step of the joint acceleration counts as its size over the
+            check step); the second-order time-optimal solver refuses it (it cannot shape a
+            motion to it).
+        joint_jerk_min: Lower bound, < 0; default ``-joint_jerk``.
     """
 
     dof: int
@@ -91,6 +96,8 @@ class Limits:
     tool_acceleration: float = math.inf
     tool_angular_speed: float = math.inf
     tool_angular_acceleration: float = math.inf
+    joint_jerk: FloatArray | None = None
+    joint_jerk_min: FloatArray | None = None
 
     def __post_init__(self) -> None:
         n = int(self.dof)

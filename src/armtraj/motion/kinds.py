@@ -296,7 +296,7 @@ class Ptp(MoveType):
 
     Args:
         joints: ``(dof,)`` target joints, rad (m for prismatic joints).
-        pose: ``(4, 4)`` target tool pose ``T_base_tool``.
+        pose: ``(4, 4)`` target tool pose ``T_world_tool``.
     """
 
     KIND: ClassVar[str] = "ptp"
@@ -344,7 +344,7 @@ class Lin(MoveType):
     and the joints follow by IK along the line, keeping the start's branch.
 
     Args:
-        pose: ``(4, 4)`` target tool pose ``T_base_tool``.
+        pose: ``(4, 4)`` target tool pose ``T_world_tool``.
     """
 
     KIND: ClassVar[str] = "lin"

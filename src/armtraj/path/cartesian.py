@@ -1,6 +1,6 @@
 """Cartesian tool paths: the straight line (LIN) and the circular arc (CIRC), paper section 3.2.
 
-A Cartesian path is a tool pose ``T_base_tool(s)`` for ``s`` in ``[0, s_end]`` with its first,
+A Cartesian path is a tool pose ``T_world_tool(s)`` for ``s`` in ``[0, s_end]`` with its first,
 second and third derivatives with respect to ``s``, vectorised over ``s``:
 
 * position ``p(s)`` (m), ``p'(s) = dp/ds``, ``p''(s) = d²p/ds²`` and ``p'''(s) = d³p/ds³``;
@@ -40,7 +40,7 @@ class CartesianSample(NamedTuple):
     """A Cartesian path evaluated at ``N`` values of s.
 
     Attributes:
-        T_base_tool: ``(N, 4, 4)`` tool poses (m).
+        T_world_tool: ``(N, 4, 4)`` tool poses (m).
         dp: ``(N, 3)`` dp/ds: m/m (unit tangent) for an arc-length path, m/rad (zero) for a pure
             reorientation.
         ddp: ``(N, 3)`` d²p/ds², 1/m.
@@ -51,7 +51,7 @@ class CartesianSample(NamedTuple):
         ddomega: ``(N, 3)`` d²ω_s/ds² (zero for slerp).
     """
 
-    T_base_tool: FloatArray
+    T_world_tool: FloatArray
     dp: FloatArray
     ddp: FloatArray
     omega: FloatArray
@@ -135,7 +135,7 @@ def _fmt(p: FloatArray) -> str:
 
 # ---------------------------------------------------------------------------- base class
 class CartesianPath(ABC):
-    """A tool pose path ``T_base_tool(s)``, ``s`` in ``[0, s_end]``, orientation by slerp.
+    """A tool pose path ``T_world_tool(s)``, ``s`` in ``[0, s_end]``, orientation by slerp.
 
     Subclasses supply the position part :meth:`_position`; the orientation is the slerp from
     the start rotation ``R0`` to the end rotation ``R1`` with the angle proportional to s.
@@ -211,7 +211,7 @@ class CartesianPath(ABC):
             s: ``(N,)`` or scalar parameters in ``[0, s_end]`` (m, or rad for a reorientation).
 
         Returns:
-            ``(N, 4, 4)`` poses ``T_base_tool(s)``.
+            ``(N, 4, 4)`` poses ``T_world_tool(s)``.
         """
         sa = self._check_s(s)
         p = self._position(sa)[0]
@@ -269,7 +269,7 @@ class CartesianLine(CartesianPath):
     rotation angle (s in rad, ``s_end = Θ``).
 
     Args:
-        T0: ``(4, 4)`` start pose ``T_base_tool``.
+        T0: ``(4, 4)`` start pose ``T_world_tool``.
         T1: ``(4, 4)`` end pose.
 
     Raises:

@@ -431,7 +431,7 @@ def joint_path_from_cartesian(
     lo, hi = np.asarray(robot.q_lower), np.asarray(robot.q_upper)
     for _ in range(_MAX_ROUNDS):
         cs = cpath.evaluate(s_k)
-        q_k = _solve_chain(robot, cpath, s_k, cs.T_base_tool, q0, move)
+        q_k = _solve_chain(robot, cpath, s_k, cs.T_world_tool, q0, move)
         if exact_start:
             q_k[0] = q0
         out = ~robot.within_limits(q_k)
@@ -484,9 +484,9 @@ def joint_path_from_cartesian(
         q_c, dq_c, ddq_c = _hermite_eval(s_k, coef, s_c)
         T_c = robot.fk(q_c)
         true = cpath.evaluate(s_c)
-        err_p = np.linalg.norm(T_c[:, :3, 3] - true.T_base_tool[:, :3, 3], axis=1)
+        err_p = np.linalg.norm(T_c[:, :3, 3] - true.T_world_tool[:, :3, 3], axis=1)
         err_p = err_p.reshape(h.size, -1)
-        err_r = rotation_angle(T_c, true.T_base_tool).reshape(h.size, -1)
+        err_r = rotation_angle(T_c, true.T_world_tool).reshape(h.size, -1)
         # Tool path derivatives of the interpolated joints: J q' and J q'' + J̇ q' q'.
         d1, d2 = tool_velocity_acceleration(robot, q_c, dq_c, ddq_c)
         x1 = np.concatenate([true.dp, true.omega], axis=1)

@@ -42,7 +42,7 @@ class MoveKind(enum.Enum):
 
 @dataclass(frozen=True)
 class PoseTarget:
-    """A tool pose in the base-reference frame, its orientation possibly left to the planner.
+    """A tool pose in the world frame (that of ``Robot.fk``), its orientation maybe left open.
 
     Args:
         xyz: ``(3,)`` position of the tool point, m.

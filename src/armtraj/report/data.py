@@ -25,7 +25,7 @@ class MotionData:
         q: ``(N, dof)`` joint positions, rad (m for prismatic joints).
         qd: ``(N, dof)`` joint velocities, rad/s.
         qdd: ``(N, dof)`` joint accelerations, rad/s².
-        T_base_tool: ``(N, 4, 4)`` tool pose in the base-reference frame.
+        T_world_tool: ``(N, 4, 4)`` tool pose in the world frame (the frame of ``Robot.fk``).
         twist: ``(N, 6)`` tool twist ``[v; ω]`` in the base frame, m/s and rad/s.
         accel: ``(N, 6)`` tool acceleration ``[a; α]``, m/s² and rad/s².
         tau: ``(N, dof)`` joint torques, N·m, or ``None`` when not computed.
@@ -38,7 +38,7 @@ class MotionData:
     q: FloatArray
     qd: FloatArray
     qdd: FloatArray
-    T_base_tool: FloatArray
+    T_world_tool: FloatArray
     twist: FloatArray
     accel: FloatArray
     tau: FloatArray | None = None
@@ -58,7 +58,7 @@ class MotionData:
         shapes = {
             "qd": (n, dof),
             "qdd": (n, dof),
-            "T_base_tool": (n, 4, 4),
+            "T_world_tool": (n, 4, 4),
             "twist": (n, 6),
             "accel": (n, 6),
         }

@@ -58,13 +58,13 @@ def csv_rows(data: MotionData) -> str:
 
     Args:
         data: ``N`` samples; the tool quaternion ``(w, x, y, z)`` with ``w >= 0`` is taken from
-            ``data.T_base_tool``.
+            ``data.T_world_tool``.
 
     Returns:
         ``N`` lines, each ending in a newline.
     """
-    quat = matrix_to_quat(data.T_base_tool[:, :3, :3])  # (N, 4)
-    table = np.column_stack([data.t, data.q, data.qd, data.qdd, data.T_base_tool[:, :3, 3], quat])
+    quat = matrix_to_quat(data.T_world_tool[:, :3, :3])  # (N, 4)
+    table = np.column_stack([data.t, data.q, data.qd, data.qdd, data.T_world_tool[:, :3, 3], quat])
     line = ",".join(["%.10g"] * table.shape[1]) + "\n"
     return "".join(map(line.__mod__, map(tuple, table.tolist())))
 

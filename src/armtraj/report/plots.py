@@ -361,7 +361,7 @@ def plot_tool_path_3d(
     """
     step = max(1, math.ceil((data.t.size - 1) / PATH_SEGMENTS))
     keep = np.unique(np.concatenate([np.arange(0, data.t.size, step), [data.t.size - 1]]))
-    p = data.T_base_tool[keep, :3, 3]
+    p = data.T_world_tool[keep, :3, 3]
     v = data.tool_speed[keep]
     with style():
         fig = Figure(figsize=(5.6, 4.8))

@@ -588,10 +588,10 @@ class Robot:
 
         ``T_world_tool(q) = base · T_01(q1) ⋯ T_{n-1,n}(qn) · tool``, where ``base`` is
         ``T_world_base`` and ``tool`` is ``T_flange_tool``. The *world* frame is the frame in which
-        ``base`` places the robot (other layers call it the base-reference frame, and their
-        ``T_base_tool``, ``p_base_tcp`` are in it); it is the frame of every Cartesian quantity
-        of the library: poses, Jacobian rows, tool velocities, IK targets, gravity. With
-        ``base`` the identity it is the first joint's DH frame.
+        ``base`` places the robot (every ``T_world_*`` and ``p_world_*`` name of the library is
+        in it); it is the frame of every Cartesian quantity of the library: poses, Jacobian
+        rows, tool velocities, IK targets, gravity. With ``base`` the identity it is the first
+        joint's DH frame.
 
         Args:
             q: Joint positions, ``(..., dof)``, rad or m.

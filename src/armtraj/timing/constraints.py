@@ -689,11 +689,23 @@ def build_constraints(robot: Robot | None, limits: Limits,
         bound feeds the torque rows' chord).
 
     Raises:
-        ArmtrajError: A tool or torque limit is set without a robot, or the dofs differ.
+        ArmtrajError: A tool or torque limit is set without a robot, the dofs differ, or a limit
+            the solver cannot enforce (its registry entry has no constraint) is set.
     """
     out: list[StageConstraint] = []
     for spec in registry:
-        c = spec.constraint_class().from_limits(spec, limits)
+        cls = spec.constraint_class()
+        if cls is None:
+            if limits.is_set(spec.name):
+                raise ArmtrajError(
+                    f"time-optimal: limits.{spec.name} is set, but this solver cannot shape a "
+                    f"motion to a {spec.label} limit (it is second order: velocity, "
+                    "acceleration and torque bounds, so its acceleration steps); leave "
+                    f"{spec.name} unset for it, or check a motion against it with check()",
+                    field=spec.name,
+                )
+            continue
+        c = cls.from_limits(spec, limits)
         if c is not None:
             out.append(c)
     needs_robot = [c.names[0] for c in out if c.needs]

@@ -14,6 +14,10 @@ ratio is ``max(x / hi, x / lo)``; for the joint position range ``[lo, hi]`` it i
 ``|x| / limit``. A ratio up to ``1 + LIMIT_RTOL`` passes. Unset limits (inf) give ratio 0 and are
 reported with their peak value but never fail (torques only when some move limits them).
 
+The joint jerk is checked as the larger of the analytic jerk and the step of the acceleration
+between samples (:meth:`_Samples.jerk`): a step of the acceleration is an infinite jerk that no
+sample of the analytic one shows.
+
 The checked limits are those of the limit registry (:data:`armtraj.limit_registry.LIMITS`): each
 entry names the attribute of the check's samples its bound applies to (``qd``, ``qdd``, ``tau``,
 ``tool_speed``, ...), so a new limit is checked here without a change to this module as long as
@@ -59,7 +63,7 @@ def check_bytes(dof: int) -> int:
     Args:
         dof: Number of joints.
     """
-    return 8 * (24 * dof + 80)
+    return 8 * (28 * dof + 80)
 
 #: Units of the checked quantities that are not limits (the limits' are in the registry).
 _UNITS = {
@@ -79,15 +83,48 @@ def _unit(name: str, prismatic: bool = False) -> str:
 class _Samples:
     """The dense check's samples, ``(N, ...)``: what a registry entry's ``sample`` names.
 
-    ``q``, ``qd``, ``qdd`` ``(N, dof)`` (rad, rad/s, rad/s²), ``twist`` and ``accel``
-    ``(N, 6)``; the tool norms ``(N,)`` and the torques ``tau`` ``(N, dof)`` (N·m, inverse
-    dynamics) are formed on first use.
+    ``q``, ``qd``, ``qdd``, ``qddd`` ``(N, dof)`` (rad, rad/s, rad/s², rad/s³), ``twist`` and
+    ``accel`` ``(N, 6)`` at the times ``t`` (moves one after the other: a move's end and the
+    next one's start share a time); the jerk as checked, the tool norms ``(N,)`` and the
+    torques ``tau`` ``(N, dof)`` (N·m, inverse dynamics) are formed on first use.
     """
 
-    def __init__(self, robot: Robot, q: FloatArray, qd: FloatArray, qdd: FloatArray,
-                 twist: FloatArray, accel: FloatArray) -> None:
-        self.robot = robot
-        self.q, self.qd, self.qdd, self.twist, self.accel = q, qd, qdd, twist, accel
+    def __init__(self, robot: Robot, t: FloatArray, dt: float, q: FloatArray, qd: FloatArray,
+                 qdd: FloatArray, qddd: FloatArray, twist: FloatArray, accel: FloatArray) -> None:
+        self.robot, self.t, self.dt = robot, t, dt
+        self.q, self.qd, self.qdd, self.qddd = q, qd, qdd, qddd
+        self.twist, self.accel = twist, accel
+
+    @cached_property
+    def jerk(self) -> FloatArray:
+        """``(N, dof)`` joint jerk as checked, rad/s³: ``q⃛`` or the step of ``q̈`` into a sample.
+
+        The analytic jerk (chain rule) misses a step of the acceleration, an infinite jerk
+        (a trapezoid's phase switch, the bang-bang of a time-optimal motion). Each sample
+        therefore carries the larger in size of its ``q⃛`` and the difference quotient of ``q̈``
+        from the sample before over ``max(Δt, dt)``. Where ``q̈`` is continuous that quotient is
+        at most a mean of ``q⃛`` over the step (mean value theorem) and never exceeds its peak,
+        so it adds nothing; a step shows as its size over the check step, ``jump / dt`` (growing
+        as ``dt`` shrinks), also between two samples at one time (a move's end and the next
+        one's start, a phase switch next to a grid time) and from the rest before the first
+        sample and after the last (the robot is still, ``q̈ = 0``) when the motion starts or
+        ends with ``q̇ = 0``.
+        """
+        qdd, t, dt = self.qdd, self.t, self.dt
+        n = qdd.shape[0]
+        still = np.zeros((1, qdd.shape[1]))
+        at_rest = [bool(np.all(self.qd[k] == 0.0)) for k in (0, n - 1)]
+        before = still if at_rest[0] else qdd[:1]
+        after = still if at_rest[1] else qdd[-1:]
+        step = np.diff(np.concatenate([before, qdd, after]), axis=0)  # (n + 1, dof)
+        span = np.concatenate([[dt], np.maximum(np.diff(t), dt), [dt]])
+        fd = step / span[:, None]
+        # a step between samples k - 1 and k is carried by sample k; the step after the last
+        # sample by the last
+        into = fd[:n].copy()
+        last = np.abs(fd[n]) > np.abs(into[n - 1])
+        into[n - 1] = np.where(last, fd[n], into[n - 1])
+        return np.where(np.abs(into) > np.abs(self.qddd), into, self.qddd)
 
     @cached_property
     def tau(self) -> FloatArray:
@@ -352,7 +389,9 @@ def check(
     if not math.isfinite(dt) or dt <= 0:
         raise ArmtrajError(f"check: dt must be finite and > 0 s, got {dt}", field="dt", value=dt)
     require_check(motion.duration, dt, rb.dof, budget)
-    parts: dict[str, list[FloatArray]] = {k: [] for k in ("t", "s", "move", "q", "qd", "qdd")}
+    parts: dict[str, list[FloatArray]] = {
+        k: [] for k in ("t", "s", "move", "q", "qd", "qdd", "qddd")
+    }
     parts.update(twist=[], accel=[])
     dev_p: list[FloatArray] = []
     dev_r: list[FloatArray] = []
@@ -369,13 +408,13 @@ def check(
         parts["t"].append(start + tl)
         parts["s"].append(s)
         parts["move"].append(np.full(tl.size, float(k)))
-        for name in ("q", "qd", "qdd", "twist", "accel"):
+        for name in ("q", "qd", "qdd", "qddd", "twist", "accel"):
             parts[name].append(getattr(smp, name))
         cart = getattr(m.path, "cartesian", None)
         if cart is not None:
             T_true = cart.evaluate_pose(s)
-            dev_p.append(np.linalg.norm(smp.T_base_tool[:, :3, 3] - T_true[:, :3, 3], axis=1))
-            dev_r.append(rotation_angle(smp.T_base_tool, T_true))
+            dev_p.append(np.linalg.norm(smp.T_world_tool[:, :3, 3] - T_true[:, :3, 3], axis=1))
+            dev_r.append(rotation_angle(smp.T_world_tool, T_true))
             g_p.append(np.full(tl.size, float(getattr(m.path, "g_p", np.inf))))
             g_r.append(np.full(tl.size, float(getattr(m.path, "g_r", np.inf))))
         else:
@@ -397,7 +436,7 @@ def check(
     t = np.concatenate(parts["t"])
     s = np.concatenate(parts["s"])
     move = np.concatenate(parts["move"]).astype(int)
-    q, qd, qdd = (np.concatenate(parts[n]) for n in ("q", "qd", "qdd"))
+    q, qd, qdd, qddd = (np.concatenate(parts[n]) for n in ("q", "qd", "qdd", "qddd"))
     twist, accel = np.concatenate(parts["twist"]), np.concatenate(parts["accel"])
     entries: list[CheckEntry] = []
 
@@ -423,7 +462,7 @@ def check(
 
     r, side = _ratio_range(q, np.asarray(rb.q_lower), np.asarray(rb.q_upper))
     add_joint("joint_position", q, r, side)
-    smp_all = _Samples(rb, q, qd, qdd, twist, accel)
+    smp_all = _Samples(rb, t, float(dt), q, qd, qdd, qddd, twist, accel)
     for spec in LIMITS:
         if spec.kind is not LimitKind.JOINT:
             continue

@@ -177,7 +177,7 @@ def lin(
     Args:
         robot: The robot.
         q_start: ``(dof,)`` start joints; its IK branch is kept.
-        pose: ``(4, 4)`` goal pose ``T_base_tool``.
+        pose: ``(4, 4)`` goal pose ``T_world_tool``.
         limits: The move's limits (default the robot's own).
         profile: The time law.
         sd_start: Start tool speed along the line, m/s.
@@ -342,7 +342,7 @@ def lin_move(
     Args:
         robot: The robot.
         q_start: ``(dof,)`` start joints; its IK branch is kept.
-        T_goal: ``(4, 4)`` goal pose ``T_base_tool``.
+        T_goal: ``(4, 4)`` goal pose ``T_world_tool``.
         speed: Tool speed limit, m/s.
         acceleration: Tool acceleration limit, m/s².
         angular_speed: Tool angular speed limit, rad/s.

@@ -106,7 +106,7 @@ class TrajectorySample(NamedTuple):
         qd: ``(N, dof)`` joint velocities, rad/s.
         qdd: ``(N, dof)`` joint accelerations, rad/s².
         qddd: ``(N, dof)`` joint jerks, rad/s³.
-        T_base_tool: ``(N, 4, 4)`` tool poses.
+        T_world_tool: ``(N, 4, 4)`` tool poses.
         twist: ``(N, 6)`` tool ``[v; ω]`` in the base frame, m/s and rad/s.
         accel: ``(N, 6)`` tool ``[a; α]`` (classical acceleration of the tool point), m/s² and
             rad/s².
@@ -119,7 +119,7 @@ class TrajectorySample(NamedTuple):
     qd: FloatArray
     qdd: FloatArray
     qddd: FloatArray
-    T_base_tool: FloatArray
+    T_world_tool: FloatArray
     twist: FloatArray
     accel: FloatArray
     t: FloatArray
@@ -176,7 +176,7 @@ class TrajectoryState:
         return self._tool[k]
 
     @property
-    def T_base_tool(self) -> FloatArray:
+    def T_world_tool(self) -> FloatArray:
         """Tool pose ``(4, 4)`` (or ``(N, 4, 4)``), m.
 
         Raises:

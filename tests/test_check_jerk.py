@@ -1,0 +1,140 @@
+"""The joint jerk limit: declared once, read from programs, checked densely, refused by the solver.
+
+The dense check's jerk is the larger of the analytic jerk (chain rule) and the step of the
+joint acceleration between samples over the check step: a smooth motion is checked against its
+own analytic jerk (compared here with differences of q̈ on a grid 100 times finer), a step of
+the acceleration (a trapezoid's phase switch, a cubic's start from rest) fails any finite jerk
+limit, with a peak of at least its size over the check step.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import armtraj
+from armtraj.errors import ArmtrajError
+from armtraj.limit_registry import limit_spec
+from armtraj.path import JointLine
+from armtraj.program.reader import parse_program
+from conftest import Q_PAPER as QN
+
+Q1 = QN + np.radians([30.0, -20.0, 25.0, 40.0, -30.0, 60.0])
+LIM = armtraj.Limits(dof=6, joint_velocity=np.full(6, 1.0), joint_acceleration=np.full(6, 2.0))
+
+
+def _move(puma, profile: armtraj.Profile, limits: armtraj.Limits = LIM) -> armtraj.Trajectory:
+    return armtraj.ptp(puma, QN, Q1, limits, profile=profile)
+
+
+def _peak_jerk_by_differences(traj: armtraj.Trajectory, dt: float) -> np.ndarray:
+    """``(dof,)`` largest |Δq̈ / Δt| on a grid of step ``dt`` (independent of the check)."""
+    t = np.linspace(0.0, traj.duration, int(math.ceil(traj.duration / dt)) + 1)
+    qdd = traj(t).qdd
+    return np.max(np.abs(np.diff(qdd, axis=0)) / np.diff(t)[:, None], axis=0)
+
+
+def test_registry_limits_and_program_keys_know_the_joint_jerk():
+    spec = limit_spec("joint_jerk")
+    assert (spec.unit, spec.order, spec.deg_key, spec.sample) == (
+        "rad/s^3", 3, "joint_jerk_deg_s3", "jerk")
+    lim = armtraj.Limits(dof=6, joint_jerk=50.0)
+    np.testing.assert_array_equal(lim.joint_jerk, np.full(6, 50.0))
+    np.testing.assert_array_equal(lim.joint_jerk_min, np.full(6, -50.0))
+    # a uniform slow-down by f scales a jerk by f^3
+    np.testing.assert_allclose(lim.scaled(0.5).joint_jerk, np.full(6, 50.0 * 0.125))
+    with pytest.raises(ArmtrajError, match=r"limits.joint_jerk \(joint 3\) must be > 0") as exc:
+        armtraj.Limits(dof=6, joint_jerk=[1, 1, -2, 1, 1, 1])
+    assert exc.value.field == "joint_jerk" and exc.value.joint == 3
+    text = """
+robot: puma560
+limits:
+  joint_velocity: 1.0
+  joint_acceleration: 2.0
+  joint_jerk_deg_s3: [600, 600, 600, null, null, null]
+profile: quintic
+start: {joints_deg: [0, 45, -180, 0, 45, 0]}
+moves:
+  - ptp: {joints_deg: [20, 30, -170, 0, 50, 0]}
+"""
+    prog = parse_program(text, source="jerk.yaml")
+    got = prog.moves[0].limits.joint_jerk
+    np.testing.assert_allclose(got[:3], np.radians(600.0))
+    assert np.all(np.isinf(got[3:]))
+    with pytest.raises(ArmtrajError, match="joint_jerk") as bad:
+        parse_program(text.replace("[600, 600, 600, null, null, null]", "-5"), source="jerk.yaml")
+    assert "jerk.yaml" in bad.value.message
+
+
+def test_a_smooth_motion_is_checked_against_its_analytic_jerk(puma):
+    traj = _move(puma, armtraj.Profile.QUINTIC)
+    report = armtraj.check(traj, LIM, dt=1e-3)
+    peak = np.array([abs(report.get("joint_jerk", j + 1).value) for j in range(6)])
+    fine = _peak_jerk_by_differences(traj, 1e-5)
+    # the quintic starts and ends with q̈ = 0: no step anywhere, the check sees q⃛ itself
+    np.testing.assert_allclose(peak, fine, rtol=2e-3)
+    # a limit 1 % above the peak passes, 1 % below fails, on the joint of the peak
+    j = int(np.argmax(peak))
+    ok = armtraj.check(traj, LIM.replace(joint_jerk=1.01 * peak[j]), dt=1e-3)
+    assert ok.get("joint_jerk", j + 1).ratio == pytest.approx(1 / 1.01, rel=1e-9)
+    assert not [v for v in ok.violations if v.quantity == "joint_jerk"]
+    tight = armtraj.check(traj, LIM.replace(joint_jerk=0.99 * peak[j]), dt=1e-3)
+    assert ("joint_jerk", j + 1) in {(v.quantity, v.joint) for v in tight.violations}
+
+
+@pytest.mark.parametrize("dt", [1e-3, 5e-4])
+def test_a_step_of_the_acceleration_fails_a_jerk_limit_below_its_size_over_dt(puma, dt):
+    traj = _move(puma, armtraj.Profile.TRAPEZOID)
+    qdd = traj(np.linspace(0.0, traj.duration, 20001)).qdd
+    jump = np.max(np.abs(qdd), axis=0)  # the trapezoid's acceleration steps from 0 at t = 0
+    report = armtraj.check(traj, LIM.replace(joint_jerk=500.0), dt=dt)  # < 2 rad/s² / 1 ms
+    for j in range(6):
+        e = report.get("joint_jerk", j + 1)
+        assert abs(e.value) >= 0.999 * jump[j] / dt  # the step over the check step
+    assert not report.ok
+    assert {v.quantity for v in report.violations} == {"joint_jerk"}
+    # the analytic jerk of a trapezoid is zero between its switches: only the steps show
+    assert np.max(np.abs(traj(np.linspace(0.01, traj.duration - 0.01, 500)).qddd)) < 1e-9
+
+
+def test_a_cubic_from_rest_steps_its_acceleration_at_the_start(puma):
+    traj = _move(puma, armtraj.Profile.CUBIC)
+    a0 = traj(np.array([0.0])).qdd[0]
+    report = armtraj.check(traj, LIM, dt=1e-3)
+    e = report.get("joint_jerk", 1)
+    assert e.t in (0.0, pytest.approx(traj.duration))  # the steps from and to rest
+    assert abs(e.value) == pytest.approx(abs(a0[0]) / 1e-3, rel=1e-6)
+
+
+def test_the_second_order_solver_refuses_a_jerk_limit_by_name(puma):
+    lim = LIM.replace(joint_jerk=20.0)
+    with pytest.raises(ArmtrajError, match="limits.joint_jerk is set") as exc:
+        armtraj.solve_time_optimal(None, JointLine(QN, Q1), lim)
+    assert exc.value.field == "joint_jerk"
+    # a motion planned without it is checked against it
+    traj = armtraj.ptp(puma, QN, Q1, LIM)  # time-optimal, planned without the jerk limit
+    report = armtraj.check(traj, lim)
+    assert any(v.quantity == "joint_jerk" for v in report.violations)  # bang-bang steps
+
+
+def test_the_cli_refuses_an_optimal_move_with_a_jerk_limit(tmp_path):
+    import subprocess
+    import sys
+
+    prog = tmp_path / "p.yaml"
+    prog.write_text("""
+robot: puma560
+limits: {joint_velocity: 1.0, joint_acceleration: 2.0, joint_jerk: 20.0}
+profile: optimal
+start: {joints_deg: [0, 45, -180, 0, 45, 0]}
+moves:
+  - ptp: {joints_deg: [20, 30, -170, 0, 50, 0]}
+""")
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "armtraj", "plan", str(prog), "-o", str(out)],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "joint_jerk" in r.stderr
+    assert "Traceback" not in r.stderr and not out.exists()
