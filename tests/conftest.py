@@ -22,6 +22,18 @@ P0 = np.array([0.5963, -0.1500, -0.0144])
 P1 = np.array([0.3963, 0.3500, -0.0144])
 
 
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Run the tests that start fresh ``armtraj`` processes last (marker ``spawns``).
+
+    On a fresh clone every compiled kernel is compiled on first use and then cached on disk.
+    Tests in this process fill the cache as they go; a fresh process started before a kernel
+    is cached compiles it once more for itself (some 45 s of compiling for a plan). Ordered
+    after the rest, the command-line tests start with the kernels they need already cached.
+    The sort is stable: within each group the order is the collection order.
+    """
+    items.sort(key=lambda item: item.get_closest_marker("spawns") is not None)
+
+
 def pose(R: np.ndarray, p: np.ndarray) -> np.ndarray:
     """The ``(4, 4)`` transform of rotation ``R`` and position ``p``."""
     T = np.eye(4)

@@ -14,6 +14,9 @@ from armtraj.program import plan_program, read_program
 from armtraj.report.files import csv_header
 from armtraj.report.output_dir import MARKER
 
+#: Starts fresh armtraj processes: run after the in-process tests (tests/conftest.py).
+pytestmark = pytest.mark.spawns
+
 ROOT = Path(__file__).resolve().parents[1]
 PROGRAM = """\
 name: cli test

@@ -21,6 +21,9 @@ import pytest
 
 from armtraj import load_robot
 
+#: Starts fresh armtraj processes: run after the in-process tests (tests/conftest.py).
+pytestmark = pytest.mark.spawns
+
 ROOT = Path(__file__).resolve().parents[1]
 #: Address-space cap of every case, bytes (the compiled kernels and MuJoCo fit well under it).
 MEMORY_CAP = 3 * 1024**3

@@ -16,6 +16,9 @@ from pathlib import Path
 
 import pytest
 
+#: Starts fresh armtraj processes: run after the in-process tests (tests/conftest.py).
+pytestmark = pytest.mark.spawns
+
 ROOT = Path(__file__).resolve().parents[1]
 
 #: A program whose outputs take a few seconds to write: many short moves at a 1 ms period.

@@ -9,6 +9,9 @@ from pathlib import Path
 
 import pytest
 
+#: Starts fresh armtraj processes: run after the in-process tests (tests/conftest.py).
+pytestmark = pytest.mark.spawns
+
 ROOT = Path(__file__).resolve().parents[1]
 
 DEP = "import numba\n\n@numba.njit(cache=True)\ndef value():\n    return {v}\n"
