@@ -138,3 +138,25 @@ moves:
     assert r.returncode == 2, r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and "joint_jerk" in r.stderr
     assert "Traceback" not in r.stderr and not out.exists()
+
+
+def test_a_quintic_is_lengthened_to_honour_a_jerk_limit(puma):
+    fast = _move(puma, armtraj.Profile.QUINTIC)
+    lim = LIM.replace(joint_jerk=2.0)
+    slow = _move(puma, armtraj.Profile.QUINTIC, lim)
+    assert slow.duration > 1.5 * fast.duration
+    report = armtraj.check(slow, lim, dt=1e-4)
+    assert report.ok, report.summary()
+    # the bound sums the terms' peaks: safe, and not wasteful beyond that sum
+    worst = max(report.get("joint_jerk", j + 1).ratio for j in range(6))
+    assert 0.5 < worst <= 1.0
+    # a looser limit than the motion's own jerk changes nothing
+    loose = _move(puma, armtraj.Profile.QUINTIC, LIM.replace(joint_jerk=1e6))
+    assert loose.duration == fast.duration
+
+
+@pytest.mark.parametrize("profile", [armtraj.Profile.TRAPEZOID, armtraj.Profile.CUBIC])
+def test_profiles_whose_acceleration_steps_refuse_a_jerk_limit(puma, profile):
+    with pytest.raises(ArmtrajError, match="cannot honour the joint_jerk limit") as exc:
+        _move(puma, profile, LIM.replace(joint_jerk=50.0))
+    assert exc.value.field == "joint_jerk" and profile.value in exc.value.message

@@ -42,6 +42,7 @@ __all__ = [
     "Spline",
     "chord_knots",
     "classic_bounds",
+    "quintic_jerk_duration",
     "time_law",
 ]
 
@@ -164,7 +165,10 @@ def time_law(
     fastest classic law (:func:`armtraj.timing.classic.fastest_scaling`) within the bounds of
     :func:`classic_bounds` on ṡ and s̈; they start and end at rest, so they refuse nonzero end
     speeds (use ``OPTIMAL``, or a :class:`~armtraj.timing.classic.CubicScaling` /
-    ``QuinticScaling`` with given end velocities and duration).
+    ``QuinticScaling`` with given end velocities and duration). A ``joint_jerk`` limit is
+    honoured by ``QUINTIC`` (lengthened to :func:`quintic_jerk_duration` if need be) and refused
+    by the profiles that cannot honour it: ``OPTIMAL`` (second order), ``TRAPEZOID`` and
+    ``CUBIC`` (their accelerations step).
 
     Args:
         robot: The robot (tool limits, torques); ``None`` for joint limits only.
@@ -198,10 +202,57 @@ def time_law(
                 "at rest; use profile OPTIMAL for moves that do not",
                 field=name, value=value,
             )
-    from armtraj.timing.classic import TimeLaw, fastest_scaling
+    from armtraj.timing.classic import QuinticScaling, TimeLaw, fastest_scaling
 
+    jerk = limits.is_set("joint_jerk")
+    if jerk and profile in (Profile.TRAPEZOID, Profile.CUBIC):
+        step = ("steps at every phase switch" if profile is Profile.TRAPEZOID
+                else "steps from and to rest at the ends")
+        raise ArmtrajError(
+            f"{profile.value} profile: its acceleration {step}, so it cannot honour the "
+            "joint_jerk limit; use profile quintic, or leave joint_jerk unset",
+            field="joint_jerk", value=profile.value,
+        )
     V, A = classic_bounds(robot, path, limits)
-    return fastest_scaling(TimeLaw(profile.value), path.s_end, V, A), None
+    scaling = fastest_scaling(TimeLaw(profile.value), path.s_end, V, A)
+    if jerk and profile is Profile.QUINTIC:
+        T = max(scaling.duration, quintic_jerk_duration(path, limits))
+        scaling = QuinticScaling(path.s_end, T)
+    return scaling, None
+
+
+#: Peaks of the rest-to-rest quintic ``p(τ) = 10 τ³ - 15 τ⁴ + 6 τ⁵`` and its derivatives:
+#: ``max p' = 15/8`` (τ = 1/2), ``max |p''| = 10/√3`` (τ = 1/2 ∓ √3/6), ``max |p'''| = 60``
+#: (τ = 0 and 1).
+_QUINTIC_PEAKS = (15.0 / 8.0, 10.0 / math.sqrt(3.0), 60.0)
+
+
+def quintic_jerk_duration(path: JointPath, limits: Limits) -> float:
+    """The shortest rest-to-rest quintic duration that keeps every joint within its jerk limit.
+
+    With ``s = L p(t / T)``, the joint jerk ``q⃛ = q' s⃛ + 3 q'' ṡ s̈ + q''' ṡ³`` is bounded by
+    ``(m1 L P3 + 3 m2 L² P1 P2 + m3 L³ P1³) / T³``, where ``m_k = max |d^k q / ds^k|`` over the
+    path (:data:`CLASSIC_SAMPLES` samples) and ``P1, P2, P3`` the peaks of ``p', |p''|, |p'''|``
+    (:data:`_QUINTIC_PEAKS`): a bound of each term by its own peak, so the motion stays within
+    the limit (the dense check re-verifies it).
+
+    Args:
+        path: The joint path.
+        limits: Limits with ``joint_jerk`` (the smaller of the two bounds of a joint is used).
+
+    Returns:
+        The duration, s (0 when no moving joint has a jerk limit).
+    """
+    s = np.linspace(0.0, path.s_end, CLASSIC_SAMPLES)
+    ps = path.evaluate(s)
+    jl = np.minimum(np.asarray(limits.joint_jerk), -np.asarray(limits.joint_jerk_min))
+    L = float(path.s_end)
+    p1, p2, p3 = _QUINTIC_PEAKS
+    m1, m2, m3 = (np.max(np.abs(d), axis=0) for d in (ps.dq, ps.ddq, ps.dddq))
+    need = m1 * L * p3 + 3.0 * m2 * L**2 * p1 * p2 + m3 * L**3 * p1**3
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t3 = np.where(np.isfinite(jl) & (need > 0), need / jl, 0.0)
+    return float(np.cbrt(np.max(t3))) if t3.size else 0.0
 
 
 def chord_knots(q: FloatArray) -> FloatArray:

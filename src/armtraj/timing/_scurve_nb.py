@@ -1,6 +1,7 @@
 """Compiled (Numba) kernels of the jerk-limited double-S (7-phase) rest-to-rest time law.
 
-A symmetric rest-to-rest double-S is held as three phase durations and a signed jerk:
+A symmetric rest-to-rest double-S is held as three phase durations and a signed jerk
+(a column of a "plan" array, see :func:`ptp_plan_kernel`):
 ``tj`` (each of the four jerk phases, ``±J``), ``ta`` (each of the two constant-acceleration
 phases) and ``tv`` (the cruise); the phases run ``+J, 0, -J, cruise, -J, 0, +J`` for
 ``tj, ta, tj, tv, tj, ta, tj`` and the peak acceleration is ``J tj``, the peak speed
@@ -173,7 +174,7 @@ def _first_half(
 
 @numba.njit(cache=True)
 def ptp_eval_kernel(
-    q0: FloatArray, delta: FloatArray, prof: FloatArray, T: float, t: FloatArray,
+    q0: FloatArray, plan: FloatArray, T: float, t: FloatArray,
     q: FloatArray, qd: FloatArray, qdd: FloatArray, qddd: FloatArray,
 ) -> None:  # pragma: no cover - compiled
     """Joint states of a synchronised double-S move at times ``t``.
@@ -183,10 +184,11 @@ def ptp_eval_kernel(
 
     Args:
         q0: ``(dof,)`` start joints.
-        delta: ``(dof,)`` ``q1 - q0``.
-        prof: ``(dof, 4)`` per joint ``tj, ta, tv, J`` (signed jerk; 0 for a still joint).
+        plan: ``(6, dof)`` rows ``Δ = q1 - q0``, ``tj``, ``ta``, ``tv``, the signed jerk ``J``
+            (0 for a still joint) and the joint's own fastest duration (see
+            :func:`ptp_plan_kernel`).
         T: Common duration, s.
-        t: ``(N,)`` times, s (clipped to ``[0, T]``).
+        t: ``(N,)`` times, s (clipped to ``[0, T]``; s⃛ is 0 outside).
         q: ``(N, dof)`` output positions.
         qd: ``(N, dof)`` output velocities.
         qdd: ``(N, dof)`` output accelerations.
@@ -202,7 +204,7 @@ def ptp_eval_kernel(
         elif tm > T:
             tm = T
         for k in range(dof):
-            J = prof[k, 3]
+            J = plan[4, k]
             if J == 0.0:
                 q[m, k] = q0[k]
                 qd[m, k] = 0.0
@@ -210,11 +212,11 @@ def ptp_eval_kernel(
                 qddd[m, k] = 0.0
                 continue
             if tm <= half:
-                s, sd, sdd, sddd = _first_half(tm, prof[k, 0], prof[k, 1], J)
+                s, sd, sdd, sddd = _first_half(tm, plan[1, k], plan[2, k], J)
                 q[m, k] = q0[k] + s
             else:
-                s, sd, sdd, sddd = _first_half(T - tm, prof[k, 0], prof[k, 1], J)
-                q[m, k] = (q0[k] + delta[k]) - s
+                s, sd, sdd, sddd = _first_half(T - tm, plan[1, k], plan[2, k], J)
+                q[m, k] = (q0[k] + plan[0, k]) - s
                 sdd = -sdd
             qd[m, k] = sd
             qdd[m, k] = sdd
@@ -237,27 +239,27 @@ def _check_limits(
 
 @numba.njit(cache=True)
 def ptp_plan_kernel(
-    q0: FloatArray, q1: FloatArray, v: FloatArray, a: FloatArray, j: FloatArray,
-    phase_sync: bool, delta: FloatArray, prof: FloatArray, durations: FloatArray,
+    inp: FloatArray, phase_sync: bool, plan: FloatArray
 ) -> tuple[int, int, float]:  # pragma: no cover - compiled
     """Check the inputs and plan a synchronised rest-to-rest double-S PTP move.
 
     Args:
-        q0: ``(dof,)`` start joints.
-        q1: ``(dof,)`` end joints.
-        v: ``(dof,)`` speed limits, > 0 (inf allowed).
-        a: ``(dof,)`` acceleration limits, finite > 0.
-        j: ``(dof,)`` jerk limits, finite > 0.
+        inp: ``(5, dof)`` rows ``q0``, ``q1``, the speed limits (> 0, inf allowed), the
+            acceleration limits and the jerk limits (finite, > 0).
         phase_sync: One common scaling on the straight joint line (else each joint re-timed).
-        delta: ``(dof,)`` output ``q1 - q0``.
-        prof: ``(dof, 4)`` output ``tj, ta, tv, J`` per joint (J signed, 0 for a still joint).
-        durations: ``(dof,)`` output each joint's own fastest duration, s.
+        plan: ``(6, dof)`` output rows ``Δ = q1 - q0``, ``tj``, ``ta``, ``tv`` (s), the signed
+            jerk ``J`` (0 for a still joint) and each joint's own fastest duration (s).
 
     Returns:
         ``(status, joint, T)``: a status code (:data:`OK` or an ``ERR_*``), the 0-based joint
-        it concerns (-1 for none), the common duration (s).
+        it concerns (the limiting joint when OK; -1 for none), the common duration (s).
     """
-    dof = q0.size
+    dof = inp.shape[1]
+    q0 = inp[0]
+    q1 = inp[1]
+    v = inp[2]
+    a = inp[3]
+    j = inp[4]
     for k in range(dof):
         if not math.isfinite(q0[k]):
             return ERR_Q0, k, 0.0
@@ -270,15 +272,15 @@ def ptp_plan_kernel(
     lim = -1
     for k in range(dof):
         d = q1[k] - q0[k]
-        delta[k] = d
+        plan[0, k] = d
         L = abs(d)
         tj, ta, tv = fastest_times(L, v[k], a[k], j[k])
         Tk = 4.0 * tj + 2.0 * ta + tv
-        durations[k] = Tk
-        prof[k, 0] = tj
-        prof[k, 1] = ta
-        prof[k, 2] = tv
-        prof[k, 3] = (j[k] if d > 0.0 else -j[k]) if L > 0.0 else 0.0
+        plan[1, k] = tj
+        plan[2, k] = ta
+        plan[3, k] = tv
+        plan[4, k] = (j[k] if d > 0.0 else -j[k]) if L > 0.0 else 0.0
+        plan[5, k] = Tk
         if Tk > T:
             T = Tk
             lim = k
@@ -290,7 +292,7 @@ def ptp_plan_kernel(
         A = math.inf
         Jm = math.inf
         for k in range(dof):
-            L = abs(delta[k])
+            L = abs(plan[0, k])
             if L > 0.0:
                 V = min(V, v[k] / L)
                 A = min(A, a[k] / L)
@@ -298,17 +300,17 @@ def ptp_plan_kernel(
         tj, ta, tv = fastest_times(1.0, V, A, Jm)
         T = 4.0 * tj + 2.0 * ta + tv
         for k in range(dof):
-            prof[k, 0] = tj
-            prof[k, 1] = ta
-            prof[k, 2] = tv
-            prof[k, 3] = Jm * delta[k]
+            plan[1, k] = tj
+            plan[2, k] = ta
+            plan[3, k] = tv
+            plan[4, k] = Jm * plan[0, k]
         return OK, lim, T
     for k in range(dof):
-        if prof[k, 3] != 0.0 and durations[k] < T:
-            tj, ta, tv = timed_times(abs(delta[k]), T, a[k], j[k])
-            prof[k, 0] = tj
-            prof[k, 1] = ta
-            prof[k, 2] = tv
+        if plan[4, k] != 0.0 and plan[5, k] < T:
+            tj, ta, tv = timed_times(abs(plan[0, k]), T, a[k], j[k])
+            plan[1, k] = tj
+            plan[2, k] = ta
+            plan[3, k] = tv
     return OK, lim, T
 
 

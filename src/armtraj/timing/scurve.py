@@ -36,6 +36,9 @@ __all__ = ["ScurveScaling", "SynchronizedScurvePTP", "scurve_ptp_durations"]
 #: Relative slack with which a requested duration may fall short of the fastest one (rounding).
 _DURATION_RTOL = 1e-12
 
+_ZERO = np.zeros(1)
+_ZERO.setflags(write=False)
+
 
 def _positive(name: str, value: float, unit: str, *, allow_inf: bool = False) -> float:
     v = float(value)
@@ -101,9 +104,10 @@ class ScurveScaling(TimeScaling):
         self.a_peak = self.j * self.t_jerk
         self.v_peak = self.a_peak * (self.t_jerk + self.t_accel)
         self.breakpoints = _breakpoints(self.t_jerk, self.t_accel, self.t_cruise)
-        self._prof = kernel_input(np.array([[self.t_jerk, self.t_accel, self.t_cruise, self.j]]))
-        self._q0 = kernel_input(np.zeros(1))
-        self._delta = kernel_input(np.array([L]))
+        plan = np.array([[L], [self.t_jerk], [self.t_accel], [self.t_cruise], [self.j],
+                         [self.duration]])
+        plan.setflags(write=False)
+        self._plan = plan
 
     @classmethod
     def with_duration(
@@ -149,9 +153,7 @@ class ScurveScaling(TimeScaling):
         qd = np.empty((n, 1))
         qdd = np.empty((n, 1))
         qddd = np.empty((n, 1))
-        nb.ptp_eval_kernel(
-            self._q0, self._delta, self._prof, self.duration, kernel_input(t), q, qd, qdd, qddd
-        )
+        nb.ptp_eval_kernel(_ZERO, self._plan, self.duration, kernel_input(t), q, qd, qdd, qddd)
         return ScalingSample(q[:, 0], qd[:, 0], qdd[:, 0], qddd[:, 0])
 
 
@@ -177,16 +179,37 @@ def _raise(code: int, joint: int, values: dict[int, FloatArray], what: str,
     )
 
 
-def _vector(name: str, value: ArrayLike, n: int) -> FloatArray:
-    arr = np.asarray(value, dtype=float)
-    if arr.ndim == 0:
-        return np.full(n, float(arr))
-    if arr.shape != (n,):
+def _stack_inputs(
+    q0: ArrayLike, q1: ArrayLike, v: ArrayLike, a: ArrayLike, j: ArrayLike
+) -> FloatArray:
+    """The ``(5, dof)`` rows ``q0, q1, v, a, j``, a scalar limit filling its row.
+
+    Raises:
+        ArmtrajError: Wrong shapes (the field named).
+    """
+    qa = np.asarray(q0, dtype=float)
+    qb = np.asarray(q1, dtype=float)
+    if qa.ndim != 1 or qa.shape != qb.shape or qa.size == 0:
         raise ArmtrajError(
-            f"S-curve PTP {name} must have {n} values (one per joint), got shape {arr.shape}",
-            field=name,
+            f"S-curve PTP q0 and q1 must be two joint vectors of one size, got shapes "
+            f"{qa.shape} and {qb.shape}",
+            field="q0" if qa.ndim != 1 or qa.size == 0 else "q1",
         )
-    return arr
+    n = qa.size
+    inp = np.empty((5, n))
+    inp[0] = qa
+    inp[1] = qb
+    for row, name, value in ((2, "velocity limit", v), (3, "acceleration limit", a),
+                             (4, "jerk limit", j)):
+        arr = np.asarray(value, dtype=float)
+        if arr.ndim != 0 and arr.shape != (n,):
+            raise ArmtrajError(
+                f"S-curve PTP {name} must have {n} values (one per joint) or be a scalar, "
+                f"got shape {arr.shape}",
+                field=name,
+            )
+        inp[row] = arr
+    return inp
 
 
 class SynchronizedScurvePTP:
@@ -241,58 +264,47 @@ class SynchronizedScurvePTP:
         *,
         phase_sync: bool = False,
     ) -> None:
-        qa = np.array(q0, dtype=float)
-        qb = np.array(q1, dtype=float)
-        if qa.ndim != 1 or qa.shape != qb.shape or qa.size == 0:
-            raise ArmtrajError(
-                f"S-curve PTP q0 and q1 must be two joint vectors of one size, got shapes "
-                f"{qa.shape} and {qb.shape}",
-                field="q0" if qa.ndim != 1 or qa.size == 0 else "q1",
-            )
-        n = qa.size
-        vv = _vector("velocity limit", v, n)
-        aa = _vector("acceleration limit", a, n)
-        jj = _vector("jerk limit", j, n)
-        qa.setflags(write=False)
-        qb.setflags(write=False)
-        delta = np.empty(n)
-        prof = np.empty((n, 4))
-        durations = np.empty(n)
-        code, joint, T = nb.ptp_plan_kernel(
-            kernel_input(qa), kernel_input(qb), kernel_input(vv), kernel_input(aa),
-            kernel_input(jj), bool(phase_sync), delta, prof, durations,
-        )
+        # one (5, dof) kernel input: q0, q1, v, a, j; stacked in one go when all five are
+        # (dof,) (the common, fast case), else row by row with the shapes checked
+        try:
+            inp = np.array((q0, q1, v, a, j), dtype=float)
+        except (ValueError, TypeError):
+            inp = _stack_inputs(q0, q1, v, a, j)
+        if inp.ndim != 2 or inp.shape[1] == 0:
+            inp = _stack_inputs(q0, q1, v, a, j)
+        n = inp.shape[1]
+        inp.setflags(write=False)
+        plan = np.empty((6, n))
+        code, joint, T = nb.ptp_plan_kernel(inp, bool(phase_sync), plan)
         if code != nb.OK:
             if code == nb.ERR_NOTHING:
                 raise ArmtrajError(
                     "S-curve PTP start and end joints are equal; nothing to move",
                     field="target", reason="nothing to move",
                 )
-            _raise(code, joint, {nb.ERR_Q0: qa, nb.ERR_Q1: qb, nb.ERR_V: vv, nb.ERR_A: aa,
-                                 nb.ERR_J: jj}, "S-curve PTP")
-        self.q0, self.q1, self.dof = qa, qb, n
-        self.v, self.a, self.j = vv, aa, jj
+            _raise(code, joint, {nb.ERR_Q0: inp[0], nb.ERR_Q1: inp[1], nb.ERR_V: inp[2],
+                                 nb.ERR_A: inp[3], nb.ERR_J: inp[4]}, "S-curve PTP")
+        plan.setflags(write=False)
+        self._inp, self._plan = inp, plan
+        self.q0, self.q1, self.dof = inp[0], inp[1], n
+        self.v, self.a, self.j = inp[2], inp[3], inp[4]
         self.phase_sync = bool(phase_sync)
         self.duration = float(T)
         self.limiting_joint = int(joint) + 1
-        durations.setflags(write=False)
-        self.joint_durations = durations
-        delta.setflags(write=False)
-        prof.setflags(write=False)
-        self._delta, self._prof = delta, prof
+        self.joint_durations = plan[5]
 
     @property
     def profiles(self) -> FloatArray:
         """``(dof, 4)`` per joint ``tj, ta, tv`` (s) and the signed jerk (0 for a still joint)."""
-        return self._prof
+        return self._plan[1:5].T
 
     @property
     def breakpoints(self) -> tuple[float, ...]:
         """The distinct phase switch times of all joints inside ``(0, duration)``, s."""
         cuts: set[float] = set()
         for k in range(self.dof):
-            if self._prof[k, 3] != 0.0:
-                cuts.update(_breakpoints(*(float(x) for x in self._prof[k, :3])))
+            if self._plan[4, k] != 0.0:
+                cuts.update(_breakpoints(*(float(x) for x in self._plan[1:4, k])))
         return tuple(sorted(c for c in cuts if 0.0 < c < self.duration))
 
     @property
@@ -309,14 +321,15 @@ class SynchronizedScurvePTP:
                 field="phase_sync",
                 value=False,
             )
-        k = int(np.flatnonzero(self._prof[:, 3])[0])
+        delta = self._plan[0]
+        nz = delta != 0.0
+        d = np.abs(delta[nz])
         out = ScurveScaling.__new__(ScurveScaling)
-        out.j = abs(float(self._prof[k, 3] / self._delta[k]))
-        nz = np.abs(self._delta) > 0
-        d = np.abs(self._delta[nz])
         out.v = float(np.min(self.v[nz] / d))
         out.a = float(np.min(self.a[nz] / d))
-        out._set(1.0, *(float(x) for x in self._prof[k, :3]))
+        out.j = float(np.min(self.j[nz] / d))
+        k = int(np.flatnonzero(nz)[0])
+        out._set(1.0, *(float(x) for x in self._plan[1:4, k]))
         out.duration = self.duration
         return out
 
@@ -344,10 +357,7 @@ class SynchronizedScurvePTP:
         qd = np.empty((n, self.dof))
         qdd = np.empty((n, self.dof))
         qddd = np.empty((n, self.dof))
-        nb.ptp_eval_kernel(
-            kernel_input(self.q0), kernel_input(self._delta), kernel_input(self._prof),
-            self.duration, kernel_input(ta), q, qd, qdd, qddd,
-        )
+        nb.ptp_eval_kernel(self.q0, self._plan, self.duration, kernel_input(ta), q, qd, qdd, qddd)
         return q, qd, qdd, qddd
 
 
