@@ -160,3 +160,24 @@ def test_profiles_whose_acceleration_steps_refuse_a_jerk_limit(puma, profile):
     with pytest.raises(ArmtrajError, match="cannot honour the joint_jerk limit") as exc:
         _move(puma, profile, LIM.replace(joint_jerk=50.0))
     assert exc.value.field == "joint_jerk" and profile.value in exc.value.message
+
+
+def test_a_robot_file_gives_per_joint_jerk_limits_the_limits_default_to(tmp_path):
+    from armtraj.robot.io import load_robot_yaml, robot_from_dict, robot_to_dict
+
+    d = robot_to_dict(armtraj.load_robot("puma560"))
+    d["joints"][0]["jerk_deg_s3"] = 900.0
+    d["joints"][2]["jerk"] = 12.0
+    robot = robot_from_dict(d)
+    want = np.full(6, np.inf)
+    want[0], want[2] = np.radians(900.0), 12.0
+    np.testing.assert_allclose(robot.jerk_limit, want)
+    np.testing.assert_allclose(armtraj.Limits.from_robot(robot).joint_jerk, want)
+    # written back and read again: the same limits (the SI key)
+    from armtraj.robot.io import save_robot_yaml
+
+    save_robot_yaml(robot, tmp_path / "r.yaml")
+    np.testing.assert_allclose(load_robot_yaml(tmp_path / "r.yaml").jerk_limit, want)
+    d["joints"][1]["jerk"] = -1.0
+    with pytest.raises(ArmtrajError, match="jerk limit must be > 0"):
+        robot_from_dict(d)

@@ -149,7 +149,8 @@ LIMITS: tuple[LimitSpec, ...] = (
               deg_unit="deg/s^2"),
     # Checked everywhere; the second-order solver cannot shape a motion to it (constraint None).
     LimitSpec("joint_jerk", LimitKind.JOINT, "rad/s^3", 3, None, "jerk", "joint jerk",
-              prismatic_unit="m/s^3", deg_key="joint_jerk_deg_s3", deg_unit="deg/s^3"),
+              prismatic_unit="m/s^3", deg_key="joint_jerk_deg_s3", deg_unit="deg/s^3",
+              robot_attr="jerk_limit", joint_key="jerk"),
 )
 
 

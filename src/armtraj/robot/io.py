@@ -65,6 +65,8 @@ _COMMON_KEYS = {
     "velocity_deg_s",
     "acceleration",
     "acceleration_deg_s2",
+    "jerk",
+    "jerk_deg_s3",
     "torque",
     "mass",
     "com",
@@ -171,13 +173,14 @@ def _joint_from_dict(
         ) from None
     if kind is JointKind.PRISMATIC:
         # Degree keys would silently be dropped (lower_deg) or misread (velocity_deg_s) here.
-        deg_keys = ("lower_deg", "upper_deg", "velocity_deg_s", "acceleration_deg_s2", "offset_deg")
+        deg_keys = ("lower_deg", "upper_deg", "velocity_deg_s", "acceleration_deg_s2",
+                    "jerk_deg_s3", "offset_deg")
         for key in deg_keys:
             if jd.get(key) is not None:
                 base_key = key.split("_deg")[0]
                 raise ArmtrajError(
                     f"{where}.{key}: degree keys apply to revolute joints only; give {base_key} "
-                    "in m (m/s, m/s^2) for a prismatic joint",
+                    "in m (m/s, m/s^2, m/s^3) for a prismatic joint",
                     field=f"{where}.{key}",
                 )
     lim: dict[str, float] = {}
@@ -187,9 +190,11 @@ def _joint_from_dict(
     lim["upper"] = math.inf if up is None else up
     vel = _angle(jd, "velocity", where, suffix="_deg_s")
     acc = _angle(jd, "acceleration", where, suffix="_deg_s2")
+    jrk = _angle(jd, "jerk", where, suffix="_deg_s3")
     tq = _num(jd, "torque", where)
     lim["velocity"] = math.inf if vel is None else vel
     lim["acceleration"] = math.inf if acc is None else acc
+    lim["jerk"] = math.inf if jrk is None else jrk
     lim["torque"] = math.inf if tq is None else tq
     dh_row: list[float] | None = None
     if convention == "general":
@@ -375,6 +380,7 @@ def robot_to_dict(robot: Robot) -> dict[str, Any]:
             upper=_lim(j.upper),
             velocity=_lim(j.velocity),
             acceleration=_lim(j.acceleration),
+            jerk=_lim(j.jerk),
             torque=_lim(j.torque),
             mass=link.mass,
             com=[float(x) for x in link.com],

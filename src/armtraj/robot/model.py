@@ -110,6 +110,7 @@ class Joint:
         velocity: Symmetric velocity limit, rad/s or m/s (``inf`` when unset).
         acceleration: Symmetric acceleration limit, rad/s² or m/s² (``inf`` when unset).
         torque: Symmetric torque (force) limit at the joint, N·m or N (``inf`` when unset).
+        jerk: Symmetric jerk limit, rad/s³ or m/s³ (``inf`` when unset).
     """
 
     name: str
@@ -123,6 +124,7 @@ class Joint:
     velocity: float = math.inf
     acceleration: float = math.inf
     torque: float = math.inf
+    jerk: float = math.inf
 
     def __post_init__(self) -> None:
         object.__setattr__(
@@ -140,7 +142,7 @@ class Joint:
                 value=self.axis,
             )
         object.__setattr__(self, "axis", frozen(axis / n))
-        for name in ("offset", "lower", "upper", "velocity", "acceleration", "torque"):
+        for name in ("offset", "lower", "upper", "velocity", "acceleration", "torque", "jerk"):
             v = float(getattr(self, name))
             if math.isnan(v):
                 raise ArmtrajError(f"joint {self.name}: {name} is NaN", field=name, value=v)
@@ -153,7 +155,7 @@ class Joint:
                 field="lower",
                 value=self.lower,
             )
-        for name in ("velocity", "acceleration", "torque"):
+        for name in ("velocity", "acceleration", "torque", "jerk"):
             v = getattr(self, name)
             if v <= 0.0:
                 raise ArmtrajError(
@@ -507,6 +509,11 @@ class Robot:
     def torque_limit(self) -> FloatArray:
         """Joint torque limits, (dof,), N·m or N; ``inf`` where unset."""
         return self._limit("torque")
+
+    @cached_property
+    def jerk_limit(self) -> FloatArray:
+        """Joint jerk limits, (dof,), rad/s³ or m/s³; ``inf`` where unset."""
+        return self._limit("jerk")
 
     @cached_property
     def is_revolute(self) -> np.ndarray:

@@ -9,6 +9,7 @@ sources:
   joint_names: "j1 .. j6, the joint numbers of the DH table (Corke's mdl_puma560); the PUMA 560 has no ROS driver whose names would apply. A ROS-Industrial controller expects joint_1 .. joint_6 by default (wiki.ros.org/industrial_robot_client/joint_naming): rename the joints in a copy of this file for one"
   velocity: "not given in the sources above: left unset; give limits in the motion program"
   acceleration: "not given in the sources above: left unset"
+  jerk: "not given in the sources above: left unset"
   torque: "not given in the sources above: left unset"
 convention: standard_dh
 gravity: [0.0, 0.0, -9.81]

@@ -9,6 +9,7 @@ sources:
   joint_range: "UR5 technical specifications: +-360 deg on every joint"
   velocity: "UR5 technical specifications: 180 deg/s on every joint"
   acceleration: "no datasheet figure: left unset"
+  jerk: "no datasheet figure: left unset"
   torque: "Universal Robots support, 'Max. joint torques': 150 N*m (size 3 joints: base, shoulder, elbow) and 28 N*m (size 1 joints: wrists)"
   joint_names: "Universal Robots' ROS 2 description and driver (Universal_Robots_ROS2_Description urdf/ur_macro.xacro, Universal_Robots_ROS2_Driver config/ur_controllers.yaml): shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint, the names its joint trajectory controller expects"
   drives: "rotor inertia, gear ratio and friction are not published: left ideal (0, 1, 0)"
