@@ -181,3 +181,28 @@ def test_a_robot_file_gives_per_joint_jerk_limits_the_limits_default_to(tmp_path
     d["joints"][1]["jerk"] = -1.0
     with pytest.raises(ArmtrajError, match="jerk limit must be > 0"):
         robot_from_dict(d)
+
+
+def test_a_plan_with_a_jerk_limit_plots_the_jerk_and_reports_it(tmp_path, capsys):
+    import json
+
+    from armtraj.cli import main
+
+    prog = tmp_path / "p.yaml"
+    prog.write_text("""
+robot: puma560
+limits: {joint_velocity: 1.0, joint_acceleration: 2.0, joint_jerk: 4.0}
+profile: quintic
+start: {joints_deg: [0, 45, -180, 0, 45, 0]}
+moves:
+  - ptp: {joints_deg: [20, 30, -170, 0, 50, 0]}
+""")
+    assert main(["plan", str(prog), "-o", str(tmp_path / "out")]) == 0, capsys.readouterr().err
+    assert (tmp_path / "out" / "plots" / "joint_jerk.png").is_file()
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    text = json.dumps(summary)
+    assert "joint_jerk" in text
+    # without a jerk limit no jerk figure is drawn
+    prog.write_text(prog.read_text().replace(", joint_jerk: 4.0", ""))
+    assert main(["plan", str(prog), "-o", str(tmp_path / "out2")]) == 0
+    assert not (tmp_path / "out2" / "plots" / "joint_jerk.png").exists()

@@ -29,6 +29,7 @@ class MotionData:
         twist: ``(N, 6)`` tool twist ``[v; ω]`` in the base frame, m/s and rad/s.
         accel: ``(N, 6)`` tool acceleration ``[a; α]``, m/s² and rad/s².
         tau: ``(N, dof)`` joint torques, N·m, or ``None`` when not computed.
+        qddd: ``(N, dof)`` joint jerks (chain rule), rad/s³, or ``None``.
         move: ``(N,)`` index of the move each sample belongs to.
         joint_names: The joints' names, ``dof`` of them.
         is_revolute: ``(dof,)`` whether each joint is revolute (for units).
@@ -42,6 +43,7 @@ class MotionData:
     twist: FloatArray
     accel: FloatArray
     tau: FloatArray | None = None
+    qddd: FloatArray | None = None
     move: np.ndarray | None = None
     joint_names: tuple[str, ...] = ()
     is_revolute: np.ndarray | None = None
@@ -66,8 +68,9 @@ class MotionData:
         object.__setattr__(self, "q", frozen(q))
         for name, shape in shapes.items():
             object.__setattr__(self, name, frozen(getattr(self, name), shape))
-        if self.tau is not None:
-            object.__setattr__(self, "tau", frozen(self.tau, (n, dof)))
+        for name in ("tau", "qddd"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, frozen(getattr(self, name), (n, dof)))
         move = np.zeros(n, dtype=int) if self.move is None else np.asarray(self.move, dtype=int)
         if move.shape != (n,):
             raise ArmtrajError(f"motion data: move must be ({n},), got {move.shape}")

@@ -118,6 +118,7 @@ def motion_data(robot: Robot, motion: Any, t: Any, *, torque: bool = True) -> Mo
         twist=smp.twist,
         accel=smp.accel,
         tau=tau,
+        qddd=smp.qddd,
         move=smp.move,
         joint_names=tuple(j.name for j in robot.joints),
         is_revolute=np.asarray(robot.is_revolute),
@@ -344,6 +345,7 @@ _ATTR = {
     "joint_velocity": "qd",
     "joint_acceleration": "qdd",
     "joint_torque": "tau",
+    "joint_jerk": "qddd",
 }
 
 
@@ -421,6 +423,12 @@ def _figure_specs(
         kinds.append(
             ("torque", "joint_torque", "Joint torques (inverse dynamics, with friction and "
              "payload) and torque limits.")
+        )  # fmt: skip
+    if any(pm.move.limits.is_set("joint_jerk") for pm in plan.moves):
+        kinds.append(
+            ("jerk", "joint_jerk", "Joint jerks (chain rule) with the jerk limits. The dense "
+             "check also counts a step of the acceleration, which no curve of the jerk shows, "
+             "as its size over the check step.")
         )  # fmt: skip
     for quantity, name, caption in kinds:
         values = np.asarray(getattr(dense, _ATTR[name]))

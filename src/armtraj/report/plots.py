@@ -80,6 +80,7 @@ _QUANTITY = {
     "acceleration": (limit_spec("joint_acceleration").label, "rad/s$^2$", "qdd",
                      "joint_acceleration"),
     "torque": (limit_spec("joint_torque").label, "N·m", "tau", "joint_torque"),
+    "jerk": (limit_spec("joint_jerk").label, "rad/s$^3$", "qddd", "joint_jerk"),
 }
 
 
@@ -230,7 +231,8 @@ def plot_joint_quantity(
 
     Args:
         data: The sampled motion.
-        quantity: ``"position"``, ``"velocity"``, ``"acceleration"`` or ``"torque"``.
+        quantity: ``"position"``, ``"velocity"``, ``"acceleration"``, ``"torque"`` or
+            ``"jerk"``.
         limits: Velocity, acceleration and torque bounds drawn in.
         q_lower: ``(dof,)`` lower position limits drawn on the position panels, rad.
         q_upper: ``(dof,)`` upper position limits, rad.
