@@ -43,6 +43,7 @@ __all__ = [
     "chord_knots",
     "classic_bounds",
     "quintic_jerk_duration",
+    "scurve_bounds",
     "time_law",
 ]
 
@@ -61,6 +62,9 @@ class Profile(enum.Enum):
     CUBIC = "cubic"
     #: Quintic polynomial with zero end velocities and accelerations.
     QUINTIC = "quintic"
+    #: Jerk-limited trapezoid (double S, 7 phases) along the path's own parameter: the
+    #: industrial S-curve; needs a joint jerk limit.
+    SCURVE = "scurve"
 
 
 def classic_bounds(robot: Robot | None, path: JointPath, limits: Limits) -> tuple[float, float]:
@@ -165,8 +169,10 @@ def time_law(
     fastest classic law (:func:`armtraj.timing.classic.fastest_scaling`) within the bounds of
     :func:`classic_bounds` on ṡ and s̈; they start and end at rest, so they refuse nonzero end
     speeds (use ``OPTIMAL``, or a :class:`~armtraj.timing.classic.CubicScaling` /
-    ``QuinticScaling`` with given end velocities and duration). A ``joint_jerk`` limit is
-    honoured by ``QUINTIC`` (lengthened to :func:`quintic_jerk_duration` if need be) and refused
+    ``QuinticScaling`` with given end velocities and duration). ``SCURVE`` is the fastest
+    double S (:class:`~armtraj.timing.scurve.ScurveScaling`) within :func:`scurve_bounds`, and
+    needs a joint jerk limit. A ``joint_jerk`` limit is honoured by ``SCURVE`` and ``QUINTIC``
+    (lengthened to :func:`quintic_jerk_duration` if need be) and refused
     by the profiles that cannot honour it: ``OPTIMAL`` (second order), ``TRAPEZOID`` and
     ``CUBIC`` (their accelerations step).
 
@@ -214,6 +220,11 @@ def time_law(
             field="joint_jerk", value=profile.value,
         )
     V, A = classic_bounds(robot, path, limits)
+    if profile is Profile.SCURVE:
+        from armtraj.timing.scurve import ScurveScaling
+
+        V, A, J = scurve_bounds(path, limits, V, A)
+        return ScurveScaling(path.s_end, V, A, J), None
     scaling = fastest_scaling(TimeLaw(profile.value), path.s_end, V, A)
     if jerk and profile is Profile.QUINTIC:
         T = max(scaling.duration, quintic_jerk_duration(path, limits))
@@ -225,6 +236,68 @@ def time_law(
 #: ``max p' = 15/8`` (τ = 1/2), ``max |p''| = 10/√3`` (τ = 1/2 ∓ √3/6), ``max |p'''| = 60``
 #: (τ = 0 and 1).
 _QUINTIC_PEAKS = (15.0 / 8.0, 10.0 / math.sqrt(3.0), 60.0)
+
+
+def _path_peaks(path: JointPath) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``(dof,)`` peaks of ``|q'|``, ``|q''|``, ``|q'''|`` over :data:`CLASSIC_SAMPLES` samples."""
+    ps = path.evaluate(np.linspace(0.0, path.s_end, CLASSIC_SAMPLES))
+    m1, m2, m3 = (np.max(np.abs(d), axis=0) for d in (ps.dq, ps.ddq, ps.dddq))
+    return m1, m2, m3
+
+
+def _jerk_bounds(limits: Limits) -> FloatArray:
+    """``(dof,)`` symmetric joint jerk bounds (the smaller magnitude of the two sides)."""
+    return np.minimum(np.asarray(limits.joint_jerk), -np.asarray(limits.joint_jerk_min))
+
+
+def scurve_bounds(
+    path: JointPath, limits: Limits, V: float, A: float
+) -> tuple[float, float, float]:
+    """Bounds ``(V, A, J)`` on ṡ, |s̈| and |s⃛| under which the joint jerk limits hold too.
+
+    The joint jerk is ``q⃛ = q' s⃛ + 3 q'' ṡ s̈ + q''' ṡ³``, so with ``m_k = max |d^k q / ds^k|``
+    (:data:`CLASSIC_SAMPLES` samples) ``|q⃛_j| <= m1 J + 3 m2 V A + m3 V³ <= L_j`` bounds it.
+    Where the speed terms ``3 m2 V A + m3 V³`` would take more than half of a limit (a curved
+    path, fast), ``V`` and ``A`` shrink as a uniform slow-down does (``k V``, ``k² A``, the terms
+    by ``k³``) until they take half; ``J`` is the rest, ``min_j (L_j - 3 m2 V A - m3 V³) / m1``.
+    On a joint line (a PTP) ``m2 = m3 = 0`` and ``J = min_j L_j / |Δ_j|``.
+
+    Args:
+        path: The joint path.
+        limits: The limits (``joint_jerk`` on some moving joint).
+        V: Speed bound of :func:`classic_bounds`, may be ``inf``.
+        A: Acceleration bound of :func:`classic_bounds`.
+
+    Returns:
+        ``(V, A, J)``.
+
+    Raises:
+        ArmtrajError: No moving joint has a jerk limit (field ``joint_jerk``).
+    """
+    m1, m2, m3 = _path_peaks(path)
+    jl = _jerk_bounds(limits)
+    use = np.isfinite(jl) & (m1 * path.s_end > ZERO_MOTION_TOL)
+    if not np.any(use):
+        raise ArmtrajError(
+            "scurve profile: no moving joint has a jerk limit, and an S-curve needs one; give "
+            "joint_jerk (or joint_jerk_deg_s3) in the program's limits, the robot file's per-joint "
+            "jerk, or Limits(joint_jerk=...)",
+            field="joint_jerk",
+        )
+    m1, m2, m3, jl = m1[use], m2[use], m3[use], jl[use]
+    if not math.isfinite(V):
+        # no speed limit: the speed terms alone bound the speed (each at most half a limit)
+        with np.errstate(divide="ignore"):
+            caps = np.concatenate([np.cbrt(0.5 * jl[m3 > 0] / m3[m3 > 0]),
+                                   0.5 * jl[m2 > 0] / (3.0 * m2[m2 > 0] * A)])
+        V = float(np.min(caps)) if caps.size else math.inf
+    speed = 3.0 * m2 * V * A + m3 * V**3 if math.isfinite(V) else np.zeros_like(jl)
+    worst = float(np.max(speed / (0.5 * jl)))
+    if worst > 1.0:
+        k = worst ** (-1.0 / 3.0)
+        V, A, speed = k * V, k * k * A, speed / worst
+    J = float(np.min((jl - speed) / m1))
+    return V, A, J
 
 
 def quintic_jerk_duration(path: JointPath, limits: Limits) -> float:
@@ -243,12 +316,10 @@ def quintic_jerk_duration(path: JointPath, limits: Limits) -> float:
     Returns:
         The duration, s (0 when no moving joint has a jerk limit).
     """
-    s = np.linspace(0.0, path.s_end, CLASSIC_SAMPLES)
-    ps = path.evaluate(s)
-    jl = np.minimum(np.asarray(limits.joint_jerk), -np.asarray(limits.joint_jerk_min))
+    jl = _jerk_bounds(limits)
     L = float(path.s_end)
     p1, p2, p3 = _QUINTIC_PEAKS
-    m1, m2, m3 = (np.max(np.abs(d), axis=0) for d in (ps.dq, ps.ddq, ps.dddq))
+    m1, m2, m3 = _path_peaks(path)
     need = m1 * L * p3 + 3.0 * m2 * L**2 * p1 * p2 + m3 * L**3 * p1**3
     with np.errstate(divide="ignore", invalid="ignore"):
         t3 = np.where(np.isfinite(jl) & (need > 0), need / jl, 0.0)
