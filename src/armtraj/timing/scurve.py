@@ -23,6 +23,7 @@ test_scurve.py`` checks durations and states against Ruckig.
 from __future__ import annotations
 
 import math
+from typing import NoReturn
 
 import numpy as np
 
@@ -167,7 +168,7 @@ _FIELDS = {
 
 
 def _raise(code: int, joint: int, values: dict[int, FloatArray], what: str,
-           move: int | None = None) -> None:
+           move: int | None = None) -> NoReturn:
     field, label, rng, unit = _FIELDS[code]
     value = float(values[code].reshape(-1, values[code].shape[-1])[move or 0, joint])
     where = f"move {move + 1}, " if move is not None else ""
