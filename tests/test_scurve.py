@@ -242,9 +242,10 @@ def test_hard_cases_agree_with_ruckig(case):
         traj = ruckig_traj(q0, q1, v, a, j, sync)
         if phase and not is_straight(ruckig_states(traj, np.linspace(0, traj.duration, 9))[0],
                                      q0, q1):
+            # Ruckig gave up the straight line; ours keeps it and is not shorter
             assert move.duration >= traj.duration - DURATION_TOL
-            continue
-        compare_with_ruckig(move, traj, q0, q1, v, a, j, n_samples=41)
+        else:
+            compare_with_ruckig(move, traj, q0, q1, v, a, j, n_samples=41)
         dense_check(move)
         boundary_check(move)
 
@@ -459,3 +460,17 @@ def test_bad_shapes_and_nothing_to_move():
         kw = dict(s_end=1.0, v=1.0, a=1.0, j=1.0) | {name: bad}
         with pytest.raises(ArmtrajError, match=f"scurve {match} must be .*, got {bad}"):
             ScurveScaling(**kw)
+
+
+def test_the_library_never_imports_ruckig():
+    import ast
+    from pathlib import Path
+
+    import armtraj
+
+    root = Path(armtraj.__file__).parent
+    for path in root.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            assert not any(n.split(".")[0] == "ruckig" for n in names), path
