@@ -10,7 +10,9 @@ and the compiled kernels are imported only when something needs them.
   :class:`CartesianLine`, :class:`CartesianArc`, :func:`joint_path_from_cartesian`;
 - time laws: :class:`CubicScaling`, :class:`QuinticScaling`, :class:`TrapezoidScaling`,
   :class:`SynchronizedPTP`, :func:`fastest_scaling` (:class:`TimeLaw`),
-  :func:`cartesian_scaling` (:class:`ArcAcceleration`), and the time-optimal
+  :func:`cartesian_scaling` (:class:`ArcAcceleration`), the jerk-limited
+  :class:`ScurveScaling`, :class:`SynchronizedScurvePTP` and :func:`scurve_ptp_durations`,
+  and the time-optimal
   :func:`solve_time_optimal` (:class:`TimeOptimalResult`);
 - trajectories: :class:`Trajectory`, :class:`TrajectorySequence`, the dense :func:`check`
   (:class:`CheckReport`);
@@ -66,6 +68,7 @@ if TYPE_CHECKING:  # pragma: no cover
         cartesian_scaling,
         fastest_scaling,
     )
+    from armtraj.timing.scurve import ScurveScaling, SynchronizedScurvePTP, scurve_ptp_durations
     from armtraj.timing.topp import TimeOptimalResult, solve_time_optimal
     from armtraj.trajectory.check import CheckReport, check
     from armtraj.trajectory.moves import MoveTrajectory, circ, lin, plan_move, ptp, spline
@@ -89,6 +92,8 @@ _LAZY = {
     **{name: "armtraj.timing.classic" for name in (
         "ArcAcceleration", "CubicScaling", "QuinticScaling", "SynchronizedPTP", "TimeLaw",
         "TrapezoidScaling", "cartesian_scaling", "fastest_scaling")},
+    **{name: "armtraj.timing.scurve" for name in (
+        "ScurveScaling", "SynchronizedScurvePTP", "scurve_ptp_durations")},
     "TimeOptimalResult": "armtraj.timing.topp",
     "solve_time_optimal": "armtraj.timing.topp",
     "CheckReport": "armtraj.trajectory.check",
@@ -131,7 +136,9 @@ __all__ = [
     "SingularityError",
     "Spline",
     "SplineEnd",
+    "ScurveScaling",
     "SynchronizedPTP",
+    "SynchronizedScurvePTP",
     "TimeLaw",
     "TimeOptimalResult",
     "Trajectory",
@@ -153,6 +160,7 @@ __all__ = [
     "ptp",
     "read_program",
     "retime",
+    "scurve_ptp_durations",
     "solve_time_optimal",
     "spline",
 ]
