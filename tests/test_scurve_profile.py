@@ -74,3 +74,19 @@ def test_an_scurve_without_a_jerk_limit_is_refused_by_name():
     with pytest.raises(ArmtrajError, match="no moving joint has a jerk limit") as exc:
         plan_program(parse_program(text, source="nojerk.yaml"))
     assert "joint_jerk" in exc.value.message
+
+
+def test_the_ptp_profile_equals_the_phase_synchronised_scurve(puma):
+    q0 = np.radians([0.0, 45.0, -180.0, 0.0, 45.0, 0.0])
+    q1 = q0 + np.radians([20.0, -15.0, 10.0, 0.0, 5.0, 40.0])
+    v, a, j = np.full(6, 1.0), np.array([2.0, 1.5, 2.0, 3.0, 3.0, 4.0]), np.full(6, 8.0)
+    lim = armtraj.Limits(dof=6, joint_velocity=v, joint_acceleration=a, joint_jerk=j)
+    move = armtraj.ptp(puma, q0, q1, lim, profile=armtraj.Profile.SCURVE)
+    sync = armtraj.SynchronizedScurvePTP(q0, q1, v, a, j, phase_sync=True)
+    assert move.duration == pytest.approx(sync.duration, rel=1e-12)
+    t = np.linspace(0.0, move.duration, 97)
+    q, qd, qdd, _ = sync.evaluate(t)
+    got = move(t)
+    np.testing.assert_allclose(got.q, q, atol=1e-12)
+    np.testing.assert_allclose(got.qd, qd, atol=1e-12)
+    np.testing.assert_allclose(got.qdd, qdd, atol=1e-10)
