@@ -39,17 +39,23 @@ def test_program_moves_are_the_pipelines_moves_bit_for_bit(example):
         assert pm.trajectory.result is pm.optimal
 
 
+def _limits_for(profile: Profile) -> armtraj.Limits:
+    """LIM, with joint jerk limits for the S-curve (which needs them; the others refuse them)."""
+    return LIM.replace(joint_jerk=np.full(6, 20.0)) if profile is Profile.SCURVE else LIM
+
+
 @pytest.mark.parametrize("profile", list(Profile), ids=lambda p: p.value)
 def test_every_profile_from_python_keeps_the_limits(puma, profile):
     q1 = QN + np.radians([20, -15, 10, 0, 5, 0])
-    ptp = armtraj.ptp(puma, QN, q1, LIM, profile=profile)
+    lim = _limits_for(profile)
+    ptp = armtraj.ptp(puma, QN, q1, lim, profile=profile)
     T1 = puma.fk(QN).copy()
     T1[:3, 3] += [-0.05, 0.1, 0.0]
-    lin = armtraj.lin(puma, QN, T1, LIM, profile=profile)
+    lin = armtraj.lin(puma, QN, T1, lim, profile=profile)
     for move in (ptp, lin):
         assert move.profile is profile
         np.testing.assert_allclose(move.q_start, QN, atol=1e-12)
-        report = move.check(LIM)
+        report = move.check(lim)
         assert report.ok, report.summary()
     np.testing.assert_allclose(ptp.q_end, q1, atol=1e-12)
     np.testing.assert_allclose(puma.fk(lin.q_end)[:3, 3], T1[:3, 3], atol=2.5e-3)
@@ -58,7 +64,8 @@ def test_every_profile_from_python_keeps_the_limits(puma, profile):
         assert ptp.result is not None and ptp.result.duration == ptp.duration
         for other in Profile:
             if other is not Profile.OPTIMAL:
-                assert ptp.duration <= armtraj.ptp(puma, QN, q1, LIM, profile=other).duration
+                slower = armtraj.ptp(puma, QN, q1, _limits_for(other), profile=other)
+                assert ptp.duration <= slower.duration
 
 
 def test_circ_and_spline_builders_match_their_move_types(puma):

@@ -91,8 +91,13 @@ def classic_bounds(robot: Robot | None, path: JointPath, limits: Limits) -> tupl
             tool (``V`` may be ``inf``: acceleration limits alone are enough).
         ArmtrajError: The path does not move ("nothing to move"); tool limits without a robot.
     """
-    s = np.linspace(0.0, path.s_end, CLASSIC_SAMPLES)
-    ps = path.evaluate(s)
+    tool = (
+        (slice(0, 3), "tool_speed", "tool_acceleration"),
+        (slice(3, 6), "tool_angular_speed", "tool_angular_acceleration"),
+    )
+    tool_set = any(math.isfinite(float(getattr(limits, name)))
+                   for _sl, vname, aname in tool for name in (vname, aname))
+    ps = path.evaluate(_bound_samples(path, tool_set))
     dof = ps.q.shape[1]
     jv = np.minimum(np.asarray(limits.joint_velocity), -np.asarray(limits.joint_velocity_min))
     ja = np.minimum(
@@ -102,11 +107,7 @@ def classic_bounds(robot: Robot | None, path: JointPath, limits: Limits) -> tupl
     m1j, m2j = np.max(np.abs(ps.dq), axis=0), np.max(np.abs(ps.ddq), axis=0)
     for j in range(dof):
         rows.append((float(m1j[j]), float(m2j[j]), float(jv[j]), float(ja[j])))
-    tool = (
-        (slice(0, 3), "tool_speed", "tool_acceleration"),
-        (slice(3, 6), "tool_angular_speed", "tool_angular_acceleration"),
-    )
-    if robot is not None:
+    if robot is not None and tool_set:
         from armtraj.robot.kinematics import tool_velocity_acceleration
 
         d1, d2 = tool_velocity_acceleration(robot, ps.q, ps.dq, ps.ddq)
@@ -114,7 +115,7 @@ def classic_bounds(robot: Robot | None, path: JointPath, limits: Limits) -> tupl
             m1 = float(np.max(np.linalg.norm(d1[:, sl], axis=1)))
             m2 = float(np.max(np.linalg.norm(d2[:, sl], axis=1)))
             rows.append((m1, m2, float(getattr(limits, vname)), float(getattr(limits, aname))))
-    else:
+    elif robot is None:
         for _sl, vname, aname in tool:
             for name in (vname, aname):
                 if math.isfinite(float(getattr(limits, name))):
@@ -238,9 +239,22 @@ def time_law(
 _QUINTIC_PEAKS = (15.0 / 8.0, 10.0 / math.sqrt(3.0), 60.0)
 
 
+def _bound_samples(path: JointPath, tool: bool) -> FloatArray:
+    """Where the classic bounds read a path: :data:`CLASSIC_SAMPLES` points of s, or one.
+
+    A joint line has constant derivatives (``q' = q1 - q0``, ``q'' = q''' = 0``): one sample
+    gives its peaks exactly, unless tool limits (whose rates vary along it) are read too.
+    """
+    from armtraj.path.joint import JointLine
+
+    if isinstance(path, JointLine) and not tool:
+        return np.zeros(1)
+    return np.linspace(0.0, path.s_end, CLASSIC_SAMPLES)
+
+
 def _path_peaks(path: JointPath) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``(dof,)`` peaks of ``|q'|``, ``|q''|``, ``|q'''|`` over :data:`CLASSIC_SAMPLES` samples."""
-    ps = path.evaluate(np.linspace(0.0, path.s_end, CLASSIC_SAMPLES))
+    """``(dof,)`` peaks of ``|q'|``, ``|q''|``, ``|q'''|`` (see :func:`_bound_samples`)."""
+    ps = path.evaluate(_bound_samples(path, False))
     m1, m2, m3 = (np.max(np.abs(d), axis=0) for d in (ps.dq, ps.ddq, ps.dddq))
     return m1, m2, m3
 
