@@ -15,9 +15,12 @@ INSTALL = $(BIN)/uv pip install -q --python $(BIN)/python
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
+
+# its own target, so that a venv made before uv was used gets it too
+$(BIN)/uv: $(BIN)/python
 	$(BIN)/python -m pip install -q uv
 
-$(PKG): $(BIN)/python pyproject.toml
+$(PKG): $(BIN)/uv pyproject.toml
 	$(INSTALL) -e .
 	touch $@
 
