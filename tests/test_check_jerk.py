@@ -23,6 +23,15 @@ from conftest import Q_PAPER as QN
 
 Q1 = QN + np.radians([30.0, -20.0, 25.0, 40.0, -30.0, 60.0])
 LIM = armtraj.Limits(dof=6, joint_velocity=np.full(6, 1.0), joint_acceleration=np.full(6, 2.0))
+#: A one-move program with a joint jerk limit, for the command line.
+ONE_PTP = """
+robot: puma560
+limits: {{joint_velocity: 1.0, joint_acceleration: 2.0, joint_jerk: {jerk}}}
+profile: {profile}
+start: {{joints_deg: [0, 45, -180, 0, 45, 0]}}
+moves:
+  - ptp: {{joints_deg: [20, 30, -170, 0, 50, 0]}}
+"""
 
 
 def _move(puma, profile: armtraj.Profile, limits: armtraj.Limits = LIM) -> armtraj.Trajectory:
@@ -124,14 +133,7 @@ def test_the_cli_refuses_an_optimal_move_with_a_jerk_limit(tmp_path):
     import sys
 
     prog = tmp_path / "p.yaml"
-    prog.write_text("""
-robot: puma560
-limits: {joint_velocity: 1.0, joint_acceleration: 2.0, joint_jerk: 20.0}
-profile: optimal
-start: {joints_deg: [0, 45, -180, 0, 45, 0]}
-moves:
-  - ptp: {joints_deg: [20, 30, -170, 0, 50, 0]}
-""")
+    prog.write_text(ONE_PTP.format(jerk=20.0, profile="optimal"))
     out = tmp_path / "out"
     r = subprocess.run([sys.executable, "-m", "armtraj", "plan", str(prog), "-o", str(out)],
                        capture_output=True, text=True, timeout=300)
@@ -189,14 +191,7 @@ def test_a_plan_with_a_jerk_limit_plots_the_jerk_and_reports_it(tmp_path, capsys
     from armtraj.cli import main
 
     prog = tmp_path / "p.yaml"
-    prog.write_text("""
-robot: puma560
-limits: {joint_velocity: 1.0, joint_acceleration: 2.0, joint_jerk: 4.0}
-profile: quintic
-start: {joints_deg: [0, 45, -180, 0, 45, 0]}
-moves:
-  - ptp: {joints_deg: [20, 30, -170, 0, 50, 0]}
-""")
+    prog.write_text(ONE_PTP.format(jerk=4.0, profile="quintic"))
     assert main(["plan", str(prog), "-o", str(tmp_path / "out")]) == 0, capsys.readouterr().err
     assert (tmp_path / "out" / "plots" / "joint_jerk.png").is_file()
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
@@ -204,5 +199,6 @@ moves:
     assert "joint_jerk" in text
     # without a jerk limit no jerk figure is drawn
     prog.write_text(prog.read_text().replace(", joint_jerk: 4.0", ""))
+    assert "joint_jerk" not in prog.read_text()
     assert main(["plan", str(prog), "-o", str(tmp_path / "out2")]) == 0
     assert not (tmp_path / "out2" / "plots" / "joint_jerk.png").exists()

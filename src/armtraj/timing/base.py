@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from typing import NamedTuple
 
@@ -10,7 +11,7 @@ import numpy as np
 from armtraj._typing import ArrayLike, FloatArray
 from armtraj.errors import ArmtrajError
 
-__all__ = ["SDDD_NOT_GIVEN", "ScalingSample", "TimeScaling"]
+__all__ = ["SDDD_NOT_GIVEN", "ScalingSample", "TimeScaling", "positive"]
 
 #: The marker a scaling's ``_evaluate`` leaves in :attr:`ScalingSample.sddd` when it does not
 #: compute s⃛ itself (the default of the field); :meth:`TimeScaling.evaluate` replaces it with
@@ -96,3 +97,16 @@ class TimeScaling(ABC):
             ``(N,)`` s⃛, (unit of s)/s³.
         """
         return np.zeros_like(sample.sd)
+
+
+def positive(name: str, value: float, unit: str, *, allow_inf: bool = False) -> float:
+    """``value`` as a float, checked ``> 0`` (finite unless ``allow_inf``): a time law's bound.
+
+    Raises:
+        ArmtrajError: It is not, naming ``name``, the range and ``unit``.
+    """
+    v = float(value)
+    if math.isnan(v) or v <= 0 or (math.isinf(v) and not allow_inf):
+        rng = "> 0" if allow_inf else "finite and > 0"
+        raise ArmtrajError(f"{name} must be {rng} {unit}, got {value}", field=name, value=value)
+    return v

@@ -24,7 +24,7 @@ from armtraj._typing import ArrayLike, FloatArray
 from armtraj.errors import ArmtrajError, UnlimitedMotionError
 from armtraj.limits import unlimited_message
 from armtraj.path.joint import JointLine
-from armtraj.timing.base import ScalingSample, TimeScaling
+from armtraj.timing.base import ScalingSample, TimeScaling, positive
 from armtraj.tolerances import ZERO_MOTION_TOL
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -61,14 +61,6 @@ class TimeLaw(enum.Enum):
     CUBIC = "cubic"  # eqs 9-11, zero end velocities
     QUINTIC = "quintic"  # zero end velocities and accelerations
     TRAPEZOID = "trapezoid"  # linear segment with parabolic blends, eqs 12-15
-
-
-def _positive(name: str, value: float, unit: str, *, allow_inf: bool = False) -> float:
-    v = float(value)
-    if math.isnan(v) or v <= 0 or (math.isinf(v) and not allow_inf):
-        rng = "> 0" if allow_inf else "finite and > 0"
-        raise ArmtrajError(f"{name} must be {rng} {unit}, got {value}", field=name, value=value)
-    return v
 
 
 def _nonnegative(name: str, value: float, unit: str) -> float:
@@ -126,8 +118,8 @@ class _Polynomial(_HoldEnds):
             ArmtrajError: ``s_end`` or ``duration`` not finite and > 0, or an end velocity not
                 finite and >= 0 (the field named ``"<name> <field>"``).
         """
-        L = _positive(f"{name} s_end", s_end, "(unit of s)")
-        T = _positive(f"{name} duration", duration, "s")
+        L = positive(f"{name} s_end", s_end, "(unit of s)")
+        T = positive(f"{name} duration", duration, "s")
         v0 = _nonnegative(f"{name} sd_start", sd_start, "(unit of s)/s")
         v1 = _nonnegative(f"{name} sd_end", sd_end, "(unit of s)/s")
         self.s_end, self.duration = L, T
@@ -236,9 +228,9 @@ class QuinticScaling(_Polynomial):
 def _fastest_duration(
     cls: type[CubicScaling] | type[QuinticScaling], L: float, v: float, a: float
 ) -> float:
-    L = _positive(f"{cls.__name__} s_end", L, "(unit of s)")
-    v = _positive(f"{cls.__name__} speed limit", v, "(unit of s)/s", allow_inf=True)
-    a = _positive(f"{cls.__name__} acceleration limit", a, "(unit of s)/s^2", allow_inf=True)
+    L = positive(f"{cls.__name__} s_end", L, "(unit of s)")
+    v = positive(f"{cls.__name__} speed limit", v, "(unit of s)/s", allow_inf=True)
+    a = positive(f"{cls.__name__} acceleration limit", a, "(unit of s)/s^2", allow_inf=True)
     T = max(cls.PEAK_VELOCITY * L / v, math.sqrt(cls.PEAK_ACCELERATION * L / a))
     if T <= 0 or not math.isfinite(T):
         raise ArmtrajError(
@@ -273,10 +265,10 @@ class TrapezoidScaling(_HoldEnds):
     """
 
     def __init__(self, s_end: float, v: float, a: float, *, d: float | None = None) -> None:
-        L = _positive("trapezoid s_end", s_end, "(unit of s)")
-        v = _positive("trapezoid speed v", v, "(unit of s)/s", allow_inf=True)
-        a = _positive("trapezoid acceleration a", a, "(unit of s)/s^2")
-        d = a if d is None else _positive("trapezoid deceleration d", d, "(unit of s)/s^2")
+        L = positive("trapezoid s_end", s_end, "(unit of s)")
+        v = positive("trapezoid speed v", v, "(unit of s)/s", allow_inf=True)
+        a = positive("trapezoid acceleration a", a, "(unit of s)/s^2")
+        d = a if d is None else positive("trapezoid deceleration d", d, "(unit of s)/s^2")
         self.s_end, self.v, self.a, self.d = L, v, a, d
         self.limited_by: dict[str, str] = {}
         La, Ld = v * v / (2.0 * a), v * v / (2.0 * d)  # eq. 13
@@ -304,10 +296,10 @@ class TrapezoidScaling(_HoldEnds):
         Raises:
             ArmtrajError: ``duration`` is shorter than the triangular profile with ``a``, ``d``.
         """
-        L = _positive("trapezoid s_end", s_end, "(unit of s)")
-        T = _positive("trapezoid duration", duration, "s")
-        a = _positive("trapezoid acceleration a", a, "(unit of s)/s^2")
-        d = a if d is None else _positive("trapezoid deceleration d", d, "(unit of s)/s^2")
+        L = positive("trapezoid s_end", s_end, "(unit of s)")
+        T = positive("trapezoid duration", duration, "s")
+        a = positive("trapezoid acceleration a", a, "(unit of s)/s^2")
+        d = a if d is None else positive("trapezoid deceleration d", d, "(unit of s)/s^2")
         k = 0.5 * (1.0 / a + 1.0 / d)
         disc = T * T - 4.0 * k * L
         t_min = math.sqrt(4.0 * k * L)
@@ -542,10 +534,10 @@ def cartesian_scaling(
         UnlimitedMotionError: No acceleration limit applies (a speed limit alone leaves the
             start and stop without a time); an acceleration limit alone is enough.
     """
-    v = _positive("tool_speed", speed, "m/s", allow_inf=True)
-    a = _positive("tool_acceleration", acceleration, "m/s^2", allow_inf=True)
-    w = _positive("tool_angular_speed", angular_speed, "rad/s", allow_inf=True)
-    al = _positive("tool_angular_acceleration", angular_acceleration, "rad/s^2", allow_inf=True)
+    v = positive("tool_speed", speed, "m/s", allow_inf=True)
+    a = positive("tool_acceleration", acceleration, "m/s^2", allow_inf=True)
+    w = positive("tool_angular_speed", angular_speed, "rad/s", allow_inf=True)
+    al = positive("tool_angular_acceleration", angular_acceleration, "rad/s^2", allow_inf=True)
     if path.is_reorientation:
         cand_v: Sequence[tuple[float, str]] = [(w, "tool_angular_speed")]
         cand_a: Sequence[tuple[float, str]] = [(al, "tool_angular_acceleration")]

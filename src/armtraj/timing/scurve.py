@@ -30,7 +30,7 @@ import numpy as np
 from armtraj._typing import ArrayLike, FloatArray, kernel_input
 from armtraj.errors import ArmtrajError
 from armtraj.timing import _scurve_nb as nb
-from armtraj.timing.base import ScalingSample, TimeScaling
+from armtraj.timing.base import ScalingSample, TimeScaling, positive
 
 __all__ = ["ScurveScaling", "SynchronizedScurvePTP", "scurve_ptp_durations"]
 
@@ -39,14 +39,6 @@ _DURATION_RTOL = 1e-12
 
 _ZERO = np.zeros(1)
 _ZERO.setflags(write=False)
-
-
-def _positive(name: str, value: float, unit: str, *, allow_inf: bool = False) -> float:
-    v = float(value)
-    if math.isnan(v) or v <= 0 or (math.isinf(v) and not allow_inf):
-        rng = "> 0" if allow_inf else "finite and > 0"
-        raise ArmtrajError(f"{name} must be {rng} {unit}, got {value}", field=name, value=value)
-    return v
 
 
 def _breakpoints(tj: float, ta: float, tv: float) -> tuple[float, ...]:
@@ -91,10 +83,10 @@ class ScurveScaling(TimeScaling):
     """
 
     def __init__(self, s_end: float, v: float, a: float, j: float) -> None:
-        L = _positive("scurve s_end", s_end, "(unit of s)")
-        self.v = _positive("scurve speed v", v, "(unit of s)/s", allow_inf=True)
-        self.a = _positive("scurve acceleration a", a, "(unit of s)/s^2")
-        self.j = _positive("scurve jerk j", j, "(unit of s)/s^3")
+        L = positive("scurve s_end", s_end, "(unit of s)")
+        self.v = positive("scurve speed v", v, "(unit of s)/s", allow_inf=True)
+        self.a = positive("scurve acceleration a", a, "(unit of s)/s^2")
+        self.j = positive("scurve jerk j", j, "(unit of s)/s^3")
         tj, ta, tv = nb.fastest_times(L, self.v, self.a, self.j)
         self._set(L, tj, ta, tv)
 
@@ -133,7 +125,7 @@ class ScurveScaling(TimeScaling):
             ArmtrajError: A bad argument, or ``duration`` shorter than the fastest profile.
         """
         self = cls(s_end, v, a, j)
-        T = _positive("scurve duration", duration, "s")
+        T = positive("scurve duration", duration, "s")
         if T < self.duration * (1.0 - _DURATION_RTOL):
             raise ArmtrajError(
                 f"scurve duration must be >= {self.duration:.9g} s (the fastest profile over "
