@@ -1,5 +1,6 @@
-"""Stress tier of the time-optimal solver (``make stress``): seeded random problems.
+"""Stress tiers (``make stress``): seeded random problems, each re-checked densely.
 
+**Time-optimal tier.**
 Each problem draws a robot (PUMA 560 or UR5), a path (joint line, joint spline, Cartesian line
 or arc through IK), random limits (asymmetric joint bounds, some unset, tool and torque limits)
 and sometimes a payload and non-zero boundary speeds, solves it, and re-checks the result on a
@@ -8,7 +9,15 @@ dynamics. Counted: solved, infeasible (``InfeasibleError``), other typed errors 
 Cartesian path out of reach, from the path layer), crashes (any other exception), and solved
 results whose dense excess is above LIMIT_RTOL. The run fails (exit 1) on any crash or excess.
 
-Run: ``.venv/bin/python benchmarks/stress.py [--count 10000] [--jobs 2] [--seed 0]``.
+**Jerk tier.** The same robots, paths and limits (without torque limits, which the classic
+laws do not shape) plus random joint jerk limits (some joints unset, asymmetric bounds), timed
+by the jerk-limited laws of the move pipeline (the ``scurve`` double S, and the ``quintic``
+lengthened to the jerk limits), rest to rest, and re-checked by :func:`armtraj.check` at 1 ms
+or finer: every limit of the registry, the joint jerk included
+(where a step of the acceleration counts as its size over the check step). Counted the same way.
+
+Run: ``.venv/bin/python benchmarks/stress.py [--tier all|topp|jerk] [--count 10000]
+[--jerk-count 3000] [--jobs 2] [--seed 0]``.
 """
 
 from __future__ import annotations
@@ -137,20 +146,60 @@ def run_one(seed: int) -> tuple[str, str, float, str]:
     return "solved", kind, w - 1, ""
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--count", type=int, default=10000)
-    ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--seed", type=int, default=0)
-    args = ap.parse_args(argv)
-    seeds = range(args.seed, args.seed + args.count)
+def run_jerk(seed: int) -> tuple[str, str, float, str]:
+    """One problem of the jerk tier (see the module docstring)."""
+    from armtraj.limit_registry import LIMITS
+    from armtraj.motion.kinds import Profile, time_law
+
+    kind = "?"
+    try:
+        robot, path, lim, _sd0, _sd1, _grid, kind = _problem(seed)
+    except ArmtrajError as e:
+        return "path_error", kind, 0.0, type(e).__name__
+    except Exception:  # noqa: BLE001 - counted as a crash of the path layer
+        return "crash", kind, 0.0, traceback.format_exc(limit=3)
+    rng = np.random.default_rng(10**6 + seed)
+    acc = np.where(np.isfinite(lim.joint_acceleration), lim.joint_acceleration, 4.0)
+    jerk = acc * rng.uniform(2.0, 30.0, 6)
+    jerk = np.where(rng.random(6) < 0.15, np.inf, jerk)
+    # the classic laws shape no torque (a program with torque limits plans them with the
+    # time-optimal profile): the tier draws everything else
+    lim = lim.replace(joint_jerk=jerk, joint_jerk_min=-jerk * rng.uniform(0.5, 2.0, 6),
+                      joint_torque=np.full(6, np.inf), joint_torque_min=np.full(6, -np.inf))
+    profile = Profile.SCURVE if rng.random() < 0.7 else Profile.QUINTIC
+    kind = f"{kind}/{profile.value}"
+    try:
+        scaling, _ = time_law(robot, path, lim, profile)
+        traj = armtraj.Trajectory(robot, path, scaling)
+    except InfeasibleError:
+        return "infeasible", kind, 0.0, ""
+    except ArmtrajError as e:
+        return "typed_error", kind, 0.0, str(e)[:200]
+    except Exception:  # noqa: BLE001
+        return "crash", kind, 0.0, traceback.format_exc(limit=4)
+    try:
+        dt = min(1e-3, max(traj.duration / 4000, 1e-7))
+        report = armtraj.check(traj, lim, dt=dt)
+        limited = {spec.name for spec in LIMITS}
+        w = max(e.ratio for e in report.entries if e.quantity in limited)
+        ends = traj(np.array([0.0, traj.duration]))
+        ends_ok = bool(np.all(np.abs(ends.qd) <= 1e-9) and np.all(np.abs(ends.qdd) <= 1e-6))
+    except Exception:  # noqa: BLE001
+        return "crash", kind, 0.0, traceback.format_exc(limit=4)
+    if w > 1 + LIMIT_RTOL or not ends_ok:
+        return "excess", kind, w - 1, f"seed {seed}"
+    return "solved", kind, w - 1, ""
+
+
+def _tier(title: str, fn, seeds: range, jobs: int, kinds: tuple[str, ...]) -> bool:
+    """Run one tier and print its counts; ``True`` when it had no crash and no excess."""
     t0 = time.perf_counter()
     counts: Counter[str] = Counter()
     by_kind: Counter[tuple[str, str]] = Counter()
     worst = -np.inf
     notes = []
-    with ProcessPoolExecutor(max_workers=args.jobs) as ex:
-        for seed, (status, kind, w, note) in zip(seeds, ex.map(run_one, seeds, chunksize=16),
+    with ProcessPoolExecutor(max_workers=jobs) as ex:
+        for seed, (status, kind, w, note) in zip(seeds, ex.map(fn, seeds, chunksize=16),
                                                  strict=True):
             counts[status] += 1
             by_kind[(kind, status)] += 1
@@ -159,18 +208,38 @@ def main(argv: list[str] | None = None) -> int:
             if status in ("crash", "excess", "typed_error") and len(notes) < 10:
                 notes.append(f"seed {seed} {status}: {note}")
     el = time.perf_counter() - t0
-    print(f"time-optimal stress: {args.count} problems (seeds {args.seed}..), {el:.0f} s")
+    print(f"{title}: {len(seeds)} problems (seeds {seeds.start}..), {el:.0f} s")
     for k in ("solved", "infeasible", "typed_error", "path_error", "excess", "crash"):
         print(f"  {k:12s} {counts[k]}")
     print(f"  largest dense excess among solved: {worst:+.2e} (limit {LIMIT_RTOL:g})")
-    for kind in ("line", "spline", "lin", "arc"):
+    for kind in kinds:
         row = ", ".join(f"{s} {by_kind[(kind, s)]}" for s in
                         ("solved", "infeasible", "typed_error", "path_error", "excess", "crash")
                         if by_kind[(kind, s)])
         print(f"  {kind:6s}: {row}")
     for n in notes:
         print(n)
-    return 1 if counts["crash"] or counts["excess"] else 0
+    return not (counts["crash"] or counts["excess"])
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--tier", choices=("all", "topp", "jerk"), default="all")
+    ap.add_argument("--count", type=int, default=10000, help="problems of the time-optimal tier")
+    ap.add_argument("--jerk-count", type=int, default=3000, help="problems of the jerk tier")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+    ok = True
+    if args.tier in ("all", "topp"):
+        ok &= _tier("time-optimal stress", run_one, range(args.seed, args.seed + args.count),
+                    args.jobs, ("line", "spline", "lin", "arc"))
+    if args.tier in ("all", "jerk"):
+        kinds = tuple(f"{k}/{p}" for k in ("line", "spline", "lin", "arc")
+                      for p in ("scurve", "quintic"))
+        ok &= _tier("jerk-limited stress", run_jerk,
+                    range(args.seed, args.seed + args.jerk_count), args.jobs, kinds)
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":

@@ -16,7 +16,9 @@ def test_readme_quick_start_runs(capsys):
     imports = re.findall(r"^(?:from \S+ )?import .*$", blocks[0], re.M)
     assert imports == ["import numpy as np", "import armtraj"], imports  # the flat API only
     traj, trap, res = namespace["traj"], namespace["trap"], namespace["res"]
-    assert f"{trap.duration:.3f}" == "6.607"  # type: ignore[attr-defined]
+    assert f"{trap.duration:.3f}" == "6.608"  # type: ignore[attr-defined]
+    smooth = namespace["smooth"]
+    assert f"{smooth.duration:.3f}" == "6.681"  # type: ignore[attr-defined]  # the README's
     assert isinstance(res, namespace["armtraj"].Trajectory)  # type: ignore[attr-defined]
     assert res.result.duration == res.duration  # type: ignore[attr-defined]
     assert traj.result.active  # type: ignore[attr-defined]

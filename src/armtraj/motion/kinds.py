@@ -74,8 +74,11 @@ def classic_bounds(robot: Robot | None, path: JointPath, limits: Limits) -> tupl
     ``ẍ = x' s̈ + x'' ṡ²``. With ``m1 = max |x'|`` and ``m2 = max |x''|`` over the path, and a
     limit ``L``, ``|ẋ| <= L`` holds for ``ṡ <= L / m1``, and ``|ẍ| <= m1 A + m2 V² <= L`` holds
     when ``V² <= L / (2 m2)`` and ``A = (L - m2 V²) / m1``. The tightest bound over all
-    quantities is returned. Maxima are taken over :data:`CLASSIC_SAMPLES` samples of s; the
-    dense check re-verifies the result. Asymmetric joint bounds use the smaller magnitude.
+    quantities is returned. Maxima are taken over :data:`CLASSIC_SAMPLES` samples of s and
+    raised by the mean-value bound between samples (half a step times the next derivative's
+    peak), so that they hold between samples too; the dense check re-verifies the result.
+    Torque limits are not shaped by the classic laws (the time-optimal profile takes them).
+    Asymmetric joint bounds use the smaller magnitude.
 
     Args:
         robot: The robot (for the tool derivatives); ``None`` for joint limits only (tool
@@ -104,16 +107,18 @@ def classic_bounds(robot: Robot | None, path: JointPath, limits: Limits) -> tupl
         np.asarray(limits.joint_acceleration), -np.asarray(limits.joint_acceleration_min)
     )
     rows: list[tuple[float, float, float, float]] = []  # (m1, m2, velocity limit, accel limit)
-    m1j, m2j = np.max(np.abs(ps.dq), axis=0), np.max(np.abs(ps.ddq), axis=0)
+    m1j, m2j, _ = _peaks_of(ps, path.s_end)
     for j in range(dof):
         rows.append((float(m1j[j]), float(m2j[j]), float(jv[j]), float(ja[j])))
     if robot is not None and tool_set:
         from armtraj.robot.kinematics import tool_velocity_acceleration
 
         d1, d2 = tool_velocity_acceleration(robot, ps.q, ps.dq, ps.ddq)
+        half = 0.5 * path.s_end / max(ps.q.shape[0] - 1, 1)
         for sl, vname, aname in tool:
-            m1 = float(np.max(np.linalg.norm(d1[:, sl], axis=1)))
             m2 = float(np.max(np.linalg.norm(d2[:, sl], axis=1)))
+            # between samples the rate's norm moves by at most half a step times m2
+            m1 = float(np.max(np.linalg.norm(d1[:, sl], axis=1))) + half * m2
             rows.append((m1, m2, float(getattr(limits, vname)), float(getattr(limits, aname))))
     elif robot is None:
         for _sl, vname, aname in tool:
@@ -252,11 +257,27 @@ def _bound_samples(path: JointPath, tool: bool) -> FloatArray:
     return np.linspace(0.0, path.s_end, CLASSIC_SAMPLES)
 
 
+def _peaks_of(ps: Any, s_end: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``(dof,)`` bounds on ``|q'|``, ``|q''|``, ``|q'''|`` over the path from samples ``ps``.
+
+    Between two samples ``h`` apart a derivative differs from the nearer sample's value by at
+    most ``h / 2`` times the peak of the next derivative (mean value theorem): the sampled peaks
+    of ``q'`` and ``q''`` are raised by that, so that the bounds hold between samples too. The
+    third derivative is piecewise polynomial of low degree on the library's paths (constant on
+    a cubic spline's pieces) and taken as sampled. One sample (a joint line) is exact.
+    """
+    m1, m2, m3 = (np.max(np.abs(d), axis=0) for d in (ps.dq, ps.ddq, ps.dddq))
+    n = ps.dq.shape[0]
+    if n > 1:
+        half = 0.5 * s_end / (n - 1)
+        m2 = m2 + half * m3
+        m1 = m1 + half * m2
+    return m1, m2, m3
+
+
 def _path_peaks(path: JointPath) -> tuple[FloatArray, FloatArray, FloatArray]:
     """``(dof,)`` peaks of ``|q'|``, ``|q''|``, ``|q'''|`` (see :func:`_bound_samples`)."""
-    ps = path.evaluate(_bound_samples(path, False))
-    m1, m2, m3 = (np.max(np.abs(d), axis=0) for d in (ps.dq, ps.ddq, ps.dddq))
-    return m1, m2, m3
+    return _peaks_of(path.evaluate(_bound_samples(path, False)), path.s_end)
 
 
 def _jerk_bounds(limits: Limits) -> FloatArray:
