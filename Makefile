@@ -11,7 +11,10 @@ JOBS   ?= 2
 
 # uv installs into the venv (pip brings it): the same releases pip would pick, in ~5 s instead
 # of ~45 s on a 2-core machine (parallel downloads, no per-package resolution round trips).
-INSTALL = $(BIN)/uv pip install -q --python $(BIN)/python
+# --compile-bytecode writes the .pyc files at install, as pip does: with
+# PYTHONDONTWRITEBYTECODE set (this machine sets it) every process would otherwise compile
+# NumPy, SciPy, Numba and Matplotlib from source at import (1.5 s -> 2.3 s per process).
+INSTALL = $(BIN)/uv pip install -q --compile-bytecode --python $(BIN)/python
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
