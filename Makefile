@@ -16,12 +16,14 @@ JOBS   ?= 2
 # NumPy, SciPy, Numba and Matplotlib from source at import (1.5 s -> 2.3 s per process).
 INSTALL = $(BIN)/uv pip install -q --compile-bytecode --python $(BIN)/python
 
+# The venv has no pip of its own: the system's pip (any pip >= 22.3) puts uv into it, and uv
+# installs everything else (3 s saved on ensurepip).
 $(BIN)/python:
-	$(PYTHON) -m venv $(VENV)
+	$(PYTHON) -m venv --without-pip $(VENV)
 
 # its own target, so that a venv made before uv was used gets it too
 $(BIN)/uv: $(BIN)/python
-	$(BIN)/python -m pip install -q uv
+	$(PYTHON) -m pip --python $(BIN)/python install -q uv
 
 $(PKG): $(BIN)/uv pyproject.toml
 	$(INSTALL) -e .

@@ -22,16 +22,39 @@ P0 = np.array([0.5963, -0.1500, -0.0144])
 P1 = np.array([0.3963, 0.3500, -0.0144])
 
 
+#: Test modules whose tests open the run, in two groups of about one eighth of the suite each.
+#: pytest-xdist hands each of its two workers an opening chunk of an eighth of the tests in
+#: collection order: so one worker starts with the time-optimal solver's tests and compiles its
+#: kernels while the other starts with the kinematics and dynamics tests and compiles theirs,
+#: instead of both compiling the same kernels at once on a fresh clone. Only the order changes.
+#: The first group ends with tests of a small family of their own (the S-curve kernels), where
+#: the second worker's chunk may begin.
+OPENING_GROUPS: tuple[tuple[str, ...], ...] = (
+    ("test_topp", "test_topp_grid", "test_topp_hard", "test_topp_kernels", "test_topp_speed2",
+     "test_topp_speed_paths", "test_scurve"),
+    ("test_dynamics", "test_ik"),
+)
+
+
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Run the tests that start fresh ``armtraj`` processes last (marker ``spawns``).
+    """Order the run for a cold kernel cache: the opening groups first, ``spawns`` tests last.
 
     On a fresh clone every compiled kernel is compiled on first use and then cached on disk.
-    Tests in this process fill the cache as they go; a fresh process started before a kernel
-    is cached compiles it once more for itself (some 45 s of compiling for a plan). Ordered
-    after the rest, the command-line tests start with the kernels they need already cached.
-    The sort is stable: within each group the order is the collection order.
+    The two opening groups (:data:`OPENING_GROUPS`) give the two workers different kernels to
+    compile first. Tests in a worker fill the cache as they go; a fresh process started before a
+    kernel is cached compiles it once more for itself (some 45 s of compiling for a plan), so the
+    tests that start ``armtraj`` processes (marker ``spawns``) run after the rest. The sort is
+    stable: within each group the order is the collection order.
     """
-    items.sort(key=lambda item: item.get_closest_marker("spawns") is not None)
+    rank = {name: (k, i) for k, group in enumerate(OPENING_GROUPS)
+            for i, name in enumerate(group)}
+
+    def key(item: pytest.Item) -> tuple[bool, tuple[int, int]]:
+        module = item.module.__name__ if getattr(item, "module", None) else ""
+        return (item.get_closest_marker("spawns") is not None,
+                rank.get(module.rsplit(".", 1)[-1], (len(OPENING_GROUPS), 0)))
+
+    items.sort(key=key)
 
 
 def pose(R: np.ndarray, p: np.ndarray) -> np.ndarray:
