@@ -307,3 +307,35 @@ def test_main_in_process_leaves_logging_as_it_found_it(capsys):
     assert (lib.handlers, lib.level, pw.handlers, pw.level, pw.propagate) == before
     assert warnings.showwarning is show
     capsys.readouterr()
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_a_signal_a_library_turned_into_another_error_is_still_an_interruption(
+    sig, monkeypatch, capsys
+):
+    """pybind11 reports a module initialisation cut by Ctrl-C as ``ImportError``: still 130."""
+    import os
+    import signal
+    import time
+
+    import armtraj.cli as cli
+
+    signum = getattr(signal, sig)
+
+    def interrupted_import(args):
+        try:
+            os.kill(os.getpid(), signum)
+            time.sleep(5)  # the handler raises here
+        except (KeyboardInterrupt, cli.Terminated):
+            raise ImportError("initialization failed") from None
+        return 0
+
+    monkeypatch.setattr(cli, "cmd_robots", interrupted_import)
+    assert main(["robots"]) == 128 + signum
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "internal error" not in err
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored
+    # a later run that is not interrupted reports its own errors again
+    monkeypatch.setattr(cli, "cmd_robots", lambda args: 1 / 0)
+    assert main(["robots"]) == 1
+    assert "internal error: ZeroDivisionError" in capsys.readouterr().err

@@ -684,19 +684,46 @@ def _configure_logging(verbosity: int) -> Callable[[], None]:
     return undo
 
 
+def _interrupted(signum: int) -> int:
+    """Print the one line of an interrupted run; its exit code, 128 + the signal number."""
+    if signum == signal.SIGINT:
+        print("error: interrupted", file=sys.stderr)
+    else:
+        print(f"error: stopped by {signal.Signals(signum).name}; nothing was written",
+              file=sys.stderr)
+    return 128 + int(signum)
+
+
 def _one_line(text: str) -> str:
     return " ".join(str(text).split())
 
 
+#: The signals that arrived during the current :func:`main` (its handlers record them).
+_RECEIVED: list[int] = []
+
+
 def _raise_terminated(signum: int, frame: FrameType | None) -> None:
+    _RECEIVED.append(signum)
     raise Terminated(signum)
 
 
+def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
+    _RECEIVED.append(signum)
+    raise KeyboardInterrupt
+
+
 def _install_signal_handlers() -> dict[int, Any]:
-    """SIGTERM and SIGHUP unwind like Ctrl-C (the main thread only); returns the old handlers."""
+    """SIGTERM and SIGHUP unwind like Ctrl-C (the main thread only); returns the old handlers.
+
+    Every handler also records its signal: an extension module may turn the exception raised in
+    it into another one (pybind11 reports an interrupted module initialisation as
+    ``ImportError: initialization failed``), and :func:`main` still answers "interrupted".
+    """
     old: dict[int, Any] = {}
+    _RECEIVED.clear()
     if threading.current_thread() is not threading.main_thread():
         return old
+    old[signal.SIGINT] = signal.signal(signal.SIGINT, _raise_interrupt)
     for name in ("SIGTERM", "SIGHUP"):
         sig = getattr(signal, name, None)
         if sig is not None:
@@ -765,13 +792,13 @@ def _dispatch(args: argparse.Namespace) -> int:
         print(f"error: {err.message}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("error: interrupted", file=sys.stderr)
-        return 130
+        return _interrupted(signal.SIGINT)
     except Terminated as exc:
-        name = signal.Signals(exc.signum).name
-        print(f"error: stopped by {name}; nothing was written", file=sys.stderr)
-        return 128 + exc.signum
+        return _interrupted(exc.signum)
     except Exception as exc:  # noqa: BLE001 - the last line of defence of the command line
+        if _RECEIVED:  # a signal's exception turned into another by a library on its way up
+            log.debug("after signal %d: %r", _RECEIVED[-1], exc, exc_info=True)
+            return _interrupted(_RECEIVED[-1])
         if args.debug:
             traceback.print_exc()
         print(
