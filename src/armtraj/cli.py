@@ -797,7 +797,7 @@ def _dispatch(args: argparse.Namespace) -> int:
         return _interrupted(exc.signum)
     except Exception as exc:  # noqa: BLE001 - the last line of defence of the command line
         if _RECEIVED:  # a signal's exception turned into another by a library on its way up
-            log.debug("after signal %d: %r", _RECEIVED[-1], exc, exc_info=True)
+            log.debug("after signal %d: %s: %s", _RECEIVED[-1], type(exc).__name__, exc)
             return _interrupted(_RECEIVED[-1])
         if args.debug:
             traceback.print_exc()
