@@ -3,7 +3,7 @@
 Rows:
 
 - FK: poses per second of the compiled batched ``robot.fk`` (N = 200,000, PUMA 560), against
-  the NumPy reference ``kinematics.fk_numpy`` and roboticstoolbox's ``fkine`` on a batch.
+  the NumPy reference ``kinematics.fk_reference`` and roboticstoolbox's ``fkine`` on a batch.
 - Closed-form IK (PUMA 560), per pose: all eight branches for a batch of random poses
   (``ik._closed_form`` + wrapping into the limits, as ``ik_all`` does), the continuous
   ``robot.ik`` along a 10,000-pose straight line, and one ``robot.ik_all`` call per pose;
@@ -58,12 +58,12 @@ def main() -> None:
     n_fk = 200_000
     q = rng.uniform(puma.q_lower, puma.q_upper, (n_fk, 6))
     t_fast = best_time(lambda: puma.fk(q))
-    t_np = best_time(lambda: kinematics.fk_numpy(puma, q), repeat=3)
+    t_np = best_time(lambda: kinematics.fk_reference(puma, q), repeat=3)
     p560 = rtb.models.DH.Puma560()
     q_small = q[:20_000]
     t_rtb_fk = best_time(lambda: p560.fkine(q_small), repeat=2) / len(q_small) * n_fk
     row("FK puma560 batched (N=200k), poses/s", n_fk / t_fast / 1e6, "M/s")
-    row("  vs NumPy reference fk_numpy", n_fk / t_np / 1e6, "M/s", "compiled / numpy:",
+    row("  vs NumPy reference fk_reference", n_fk / t_np / 1e6, "M/s", "compiled / numpy:",
         f"{t_np / t_fast:.1f}x")
     row("  vs roboticstoolbox fkine (batch of 20k)", n_fk / t_rtb_fk / 1e6, "M/s",
         "compiled / rtb:", f"{t_rtb_fk / t_fast:.1f}x")

@@ -159,7 +159,7 @@ def test_compiled_closed_form_matches_numpy_reference(robot: Robot) -> None:
     g = ikmod.puma_geometry(robot)
     assert robot.ik_solver is not None
     fast = robot.ik_solver.branches(T, seed)
-    ref = puma.closed_form_numpy(g, puma.flange_in_frame0(robot, T), seed)
+    ref = puma.closed_form_reference(g, puma.flange_in_frame0(robot, T), seed)
     np.testing.assert_allclose(_wrapdiff(fast.q, ref.q), 0.0, atol=1e-9)
     np.testing.assert_array_equal(fast.singular, ref.singular)
     np.testing.assert_array_equal(fast.free, ref.free)

@@ -99,7 +99,7 @@ def _fd_motion(robot: Robot, q0, qd, qdd, h: float = 1e-3):
     q(t) = q0 + qd t + qdd t²/2, at t = 0."""
     ts = np.array([-2, -1, 0, 1, 2]) * h
     qs = q0[None] + ts[:, None, None] * qd[None] + 0.5 * ts[:, None, None] ** 2 * qdd[None]
-    T = kinematics.fk_numpy(robot, qs)  # (5, N, 4, 4)
+    T = kinematics.fk_reference(robot, qs)  # (5, N, 4, 4)
     d1 = (T[0] - 8 * T[1] + 8 * T[3] - T[4]) / (12 * h)
     d2 = (-T[0] + 16 * T[1] - 30 * T[2] + 16 * T[3] - T[4]) / (12 * h * h)
     R = T[2, :, :3, :3]
@@ -209,7 +209,7 @@ def test_compiled_fk_equals_numpy_reference(robot: Robot) -> None:
     rng = np.random.default_rng(2026)
     q, _, _ = _random_state(robot, rng, 500)
     T = kinematics.fk(robot, q)
-    np.testing.assert_allclose(T, kinematics.fk_numpy(robot, q), atol=1e-13, rtol=0)
+    np.testing.assert_allclose(T, kinematics.fk_reference(robot, q), atol=1e-13, rtol=0)
     np.testing.assert_array_equal(T[:, 3], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (500, 4)))
     np.testing.assert_allclose(robot.fk(q), robot.fk_all(q)[:, -1], atol=1e-13)
     # leading shapes and a single configuration

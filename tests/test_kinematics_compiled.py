@@ -119,12 +119,12 @@ def test_compiled_matches_numpy_reference(robot: Robot) -> None:
     rng = np.random.default_rng(20261213)
     q, qd, qdd = _random_state(robot, rng, 300)
     twist, accel = kinematics.tool_velocity_acceleration(robot, q, qd, qdd)
-    ref_twist, ref_accel = kinematics.tool_velocity_acceleration_numpy(robot, q, qd, qdd)
+    ref_twist, ref_accel = kinematics.tool_velocity_acceleration_reference(robot, q, qd, qdd)
     assert twist.shape == (300, 6) and accel.shape == (300, 6)
     np.testing.assert_allclose(twist, ref_twist, atol=REF_ATOL, rtol=0)
     np.testing.assert_allclose(accel, ref_accel, atol=REF_ATOL, rtol=0)
     T, twist2, accel2 = kinematics.tool_state(robot, q, qd, qdd)
-    np.testing.assert_allclose(T, kinematics.fk_numpy(robot, q), atol=REF_ATOL, rtol=0)
+    np.testing.assert_allclose(T, kinematics.fk_reference(robot, q), atol=REF_ATOL, rtol=0)
     np.testing.assert_allclose(T, kinematics.fk(robot, q), atol=1e-14, rtol=0)  # rounding
     np.testing.assert_array_equal(twist2, twist)
     np.testing.assert_array_equal(accel2, accel)
@@ -134,7 +134,7 @@ def test_compiled_matches_numpy_reference(robot: Robot) -> None:
 def _fd_motion(
     robot: Robot, q0: np.ndarray, qd: np.ndarray, qdd: np.ndarray, h: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Tool twist and classical acceleration by five-point central differences of ``fk_numpy``
+    """Tool twist and classical acceleration by five-point central differences of ``fk_reference``
     along ``q(t) = q0 + qd t + qdd t²/2`` at ``t = 0``.
 
     ``ω`` is the vee of ``Ṙ Rᵀ``; ``α`` the vee of ``R̈ Rᵀ - Ω²`` (since ``R̈ Rᵀ = Ω̇ + Ω²``);
@@ -142,7 +142,7 @@ def _fd_motion(
     """
     ts = np.array([-2.0, -1.0, 0.0, 1.0, 2.0]) * h
     qs = q0[None] + ts[:, None, None] * qd[None] + 0.5 * ts[:, None, None] ** 2 * qdd[None]
-    T = kinematics.fk_numpy(robot, qs)  # (5, N, 4, 4)
+    T = kinematics.fk_reference(robot, qs)  # (5, N, 4, 4)
     d1 = (T[0] - 8.0 * T[1] + 8.0 * T[3] - T[4]) / (12.0 * h)
     d2 = (-T[0] + 16.0 * T[1] - 30.0 * T[2] + 16.0 * T[3] - T[4]) / (12.0 * h * h)
     Rt = np.swapaxes(T[2, :, :3, :3], -1, -2)
@@ -180,7 +180,7 @@ def test_compiled_matches_finite_differences_of_fk(robot: Robot) -> None:
     coarse_twist, coarse_accel = _fd_motion(robot, q, qd, qdd, 2e-2)
     assert np.abs(twist - coarse_twist).max() / scale_v > 10.0 * err_v
     assert np.abs(accel - coarse_accel).max() / scale_a > 10.0 * err_a
-    np.testing.assert_allclose(T, kinematics.fk_numpy(robot, q), atol=REF_ATOL, rtol=0)
+    np.testing.assert_allclose(T, kinematics.fk_reference(robot, q), atol=REF_ATOL, rtol=0)
 
 
 @pytest.mark.parametrize("robot", ROBOTS, ids=IDS)
@@ -213,7 +213,7 @@ def test_puma_wrist_singularity_and_joint_limits() -> None:
     qd = rng.uniform(-3.0, 3.0, q.shape)
     qdd = rng.uniform(-10.0, 10.0, q.shape)
     got = kinematics.tool_velocity_acceleration(robot, q, qd, qdd)
-    ref = kinematics.tool_velocity_acceleration_numpy(robot, q, qd, qdd)
+    ref = kinematics.tool_velocity_acceleration_reference(robot, q, qd, qdd)
     for g, r in zip(got, ref, strict=True):
         np.testing.assert_allclose(g, r, atol=REF_ATOL, rtol=0)
 
@@ -244,7 +244,7 @@ def test_broadcasting_shapes_and_layout() -> None:
     q3 = q.reshape(3, 4, robot.dof)
     T, tw, ac = kinematics.tool_state(robot, q3, qd[0], qdd[0])
     assert T.shape == (3, 4, 4, 4) and tw.shape == (3, 4, 6) and ac.shape == (3, 4, 6)
-    ref_tw, ref_ac = kinematics.tool_velocity_acceleration_numpy(robot, q3, qd[0], qdd[0])
+    ref_tw, ref_ac = kinematics.tool_velocity_acceleration_reference(robot, q3, qd[0], qdd[0])
     np.testing.assert_allclose(tw, ref_tw, atol=REF_ATOL, rtol=0)
     np.testing.assert_allclose(ac, ref_ac, atol=REF_ATOL, rtol=0)
     # one sample -> no leading axis

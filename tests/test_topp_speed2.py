@@ -58,7 +58,7 @@ def test_tool_path_derivatives_match_references(idx: int) -> None:
     for got, want in ((p1, tw[:, :3]), (p2, ac[:, :3]), (w1, tw[:, 3:]), (w2, ac[:, 3:])):
         assert got.flags.c_contiguous and got.shape == (400, 3)
         assert np.array_equal(got, want)
-    rt, ra = kinematics.tool_velocity_acceleration_numpy(robot, q, dq, ddq)
+    rt, ra = kinematics.tool_velocity_acceleration_reference(robot, q, dq, ddq)
     np.testing.assert_allclose(np.hstack([p1, w1]), rt, atol=1e-12, rtol=0)
     np.testing.assert_allclose(np.hstack([p2, w2]), ra, atol=1e-12, rtol=0)
 

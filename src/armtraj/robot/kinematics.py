@@ -22,17 +22,17 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = [
     "affine_mul",
     "fk",
-    "fk_numpy",
+    "fk_reference",
     "jacobian_dot",
     "joint_matrix",
     "tool_path_derivatives",
     "tool_state",
     "tool_velocity_acceleration",
-    "tool_velocity_acceleration_numpy",
+    "tool_velocity_acceleration_reference",
 ]
 
 
-def fk_numpy(robot: Robot, q: ArrayLike) -> FloatArray:
+def fk_reference(robot: Robot, q: ArrayLike) -> FloatArray:
     """Tool pose ``T_world_tool`` by plain NumPy products (the reference implementation).
 
     Args:
@@ -129,7 +129,7 @@ def fk(robot: Robot, q: ArrayLike) -> FloatArray:
     Each joint transform is formed as ``C0 + sin θ C1 + (1 - cos θ) C2`` (``C0 + d C1`` for a
     prismatic joint) from ``robot.chain`` (:class:`~armtraj.robot.chain.KinematicChain`) and
     chained as affine 3x4 products, one sample at a time in a Numba loop.
-    :func:`fk_numpy` is the reference it is tested against.
+    :func:`fk_reference` is the reference it is tested against.
 
     Args:
         robot: The robot model.
@@ -237,7 +237,7 @@ def _propagate(
     return twist, accel, jd
 
 
-def tool_velocity_acceleration_numpy(
+def tool_velocity_acceleration_reference(
     robot: Robot, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike
 ) -> tuple[FloatArray, FloatArray]:
     """Tool-point twist and classical acceleration by NumPy (the reference implementation).
@@ -356,7 +356,7 @@ def tool_velocity_acceleration(
     ``twist = J(q) q̇`` and ``accel = J(q) q̈ + J̇(q, q̇) q̇``, computed by a forward recursion
     over the joints, in blocks of samples in a compiled Numba kernel
     (:func:`armtraj.robot._kinematics_nb.tool_state_kernel`);
-    :func:`tool_velocity_acceleration_numpy` is the NumPy reference it is tested against.
+    :func:`tool_velocity_acceleration_reference` is the NumPy reference it is tested against.
     Because a path has ``d/ds p(q(s)) = J q'`` and ``d²/ds² p = J q'' + J̇(q, q') q'``, calling
     it with ``(q, q', q'')`` gives the tool path derivatives with respect to ``s``.
 

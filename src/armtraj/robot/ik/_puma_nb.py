@@ -1,6 +1,6 @@
 """Compiled closed-form IK of PUMA-type arms, one pose after another.
 
-The same equations as the NumPy reference :func:`armtraj.robot.ik.puma.closed_form_numpy`
+The same equations as the NumPy reference :func:`armtraj.robot.ik.puma.closed_form_reference`
 (tests compare the two), written per pose so the eight branches cost well under a microsecond.
 See :mod:`armtraj.robot.ik.puma` for the geometry, the branch order and the labels.
 

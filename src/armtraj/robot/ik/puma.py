@@ -62,7 +62,7 @@ __all__ = [
     "PumaFamily",
     "PumaGeometry",
     "PumaSolver",
-    "closed_form_numpy",
+    "closed_form_reference",
     "flange_in_frame0",
     "puma_geometry",
     "wrist_centre_miss",
@@ -342,7 +342,7 @@ def wrist_centre_miss(geom: PumaGeometry, p_w: FloatArray) -> FloatArray:
 
 
 # ---------------------------------------------------------------------------- NumPy reference
-def closed_form_numpy(geom: PumaGeometry, Tf: FloatArray, seed: FloatArray) -> Branches:
+def closed_form_reference(geom: PumaGeometry, Tf: FloatArray, seed: FloatArray) -> Branches:
     """All eight closed-form branches for flange poses ``Tf (N, 4, 4)`` in DH frame 0.
 
     The vectorised NumPy reference of the compiled kernel in :mod:`armtraj.robot.ik_puma`.
