@@ -20,13 +20,18 @@ Run: ``.venv/bin/python benchmarks/bench_scurve.py``.
 from __future__ import annotations
 
 import statistics
+import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import ruckig
 
 from armtraj.timing.scurve import SynchronizedScurvePTP, scurve_ptp_durations
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+from test_scurve import ruckig_input  # noqa: E402  (the tests' Ruckig input, one definition)
 
 DOF = 6
 N_MOVES = 200  # distinct moves cycled through in the per-call timing
@@ -66,17 +71,7 @@ def main() -> None:
     traj = ruckig.Trajectory(DOF)
     inputs = {}
     for sync in (ruckig.Synchronization.Time, ruckig.Synchronization.Phase):
-        lst = []
-        for q0, q1, v, a, j in cases:
-            inp = ruckig.InputParameter(DOF)
-            inp.current_position = list(q0)
-            inp.target_position = list(q1)
-            inp.max_velocity = list(v)
-            inp.max_acceleration = list(a)
-            inp.max_jerk = list(j)
-            inp.synchronization = sync
-            lst.append(inp)
-        inputs[sync] = lst
+        inputs[sync] = [ruckig_input(*case, sync) for case in cases]
 
     def ours(i: int, phase: bool = False) -> float:
         return SynchronizedScurvePTP(*cases[i], phase_sync=phase).duration

@@ -115,16 +115,23 @@ def _problem(seed: int):
     return robot, path, lim, sd0, sd1, grid, str(kind)
 
 
+def _draw(seed: int) -> tuple:
+    """The problem of ``seed``, or the status of a path layer that refused or crashed."""
+    try:
+        return _problem(seed)
+    except ArmtrajError as e:
+        return "path_error", "?", 0.0, type(e).__name__
+    except Exception:  # noqa: BLE001 - counted as a crash of the path layer
+        return "crash", "?", 0.0, traceback.format_exc(limit=3)
+
+
 def run_one(seed: int) -> tuple[str, str, float, str]:
     from test_topp_util import dense_ratios, worst_ratio
 
-    kind = "?"
-    try:
-        robot, path, lim, sd0, sd1, grid, kind = _problem(seed)
-    except ArmtrajError as e:
-        return "path_error", kind, 0.0, type(e).__name__
-    except Exception:  # noqa: BLE001 - counted as a crash of the path layer
-        return "crash", kind, 0.0, traceback.format_exc(limit=3)
+    drawn = _draw(seed)
+    if isinstance(drawn[0], str):
+        return drawn
+    robot, path, lim, sd0, sd1, grid, kind = drawn
     try:
         res = solve_time_optimal(robot, path, lim, sd_start=sd0, sd_end=sd1, grid_points=grid)
     except InfeasibleError:
@@ -151,13 +158,10 @@ def run_jerk(seed: int) -> tuple[str, str, float, str]:
     from armtraj.limit_registry import LIMITS
     from armtraj.motion.kinds import Profile, time_law
 
-    kind = "?"
-    try:
-        robot, path, lim, _sd0, _sd1, _grid, kind = _problem(seed)
-    except ArmtrajError as e:
-        return "path_error", kind, 0.0, type(e).__name__
-    except Exception:  # noqa: BLE001 - counted as a crash of the path layer
-        return "crash", kind, 0.0, traceback.format_exc(limit=3)
+    drawn = _draw(seed)
+    if isinstance(drawn[0], str):
+        return drawn
+    robot, path, lim, _sd0, _sd1, _grid, kind = drawn
     rng = np.random.default_rng(10**6 + seed)
     acc = np.where(np.isfinite(lim.joint_acceleration), lim.joint_acceleration, 4.0)
     jerk = acc * rng.uniform(2.0, 30.0, 6)

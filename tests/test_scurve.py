@@ -51,16 +51,22 @@ def random_case(rng: np.random.Generator, *, common_limits: bool = False):
     return q0, q1, v, a, j
 
 
-def ruckig_traj(q0, q1, v, a, j, sync):
-    n = len(q0)
-    otg = ruckig.Ruckig(n)
-    inp = ruckig.InputParameter(n)
+def ruckig_input(q0, q1, v, a, j, sync):
+    """Ruckig's input of a rest-to-rest move (also used by ``benchmarks/bench_scurve.py``)."""
+    inp = ruckig.InputParameter(len(q0))
     inp.current_position = list(q0)
     inp.target_position = list(q1)
     inp.max_velocity = list(v)
     inp.max_acceleration = list(a)
     inp.max_jerk = list(j)
     inp.synchronization = sync
+    return inp
+
+
+def ruckig_traj(q0, q1, v, a, j, sync):
+    n = len(q0)
+    otg = ruckig.Ruckig(n)
+    inp = ruckig_input(q0, q1, v, a, j, sync)
     traj = ruckig.Trajectory(n)
     result = otg.calculate(inp, traj)
     assert result == ruckig.Result.Working, (result, q0, q1, v, a, j)
