@@ -94,6 +94,18 @@ def classic_bounds(robot: Robot | None, path: JointPath, limits: Limits) -> tupl
             tool (``V`` may be ``inf``: acceleration limits alone are enough).
         ArmtrajError: The path does not move ("nothing to move"); tool limits without a robot.
     """
+    V, A, _ = _classic_bounds(robot, path, limits)
+    return V, A
+
+
+#: ``(dof,)`` bounds on ``|q'|``, ``|q''|``, ``|q'''|`` over a path (:func:`_peaks_of`).
+Peaks = tuple[FloatArray, FloatArray, FloatArray]
+
+
+def _classic_bounds(
+    robot: Robot | None, path: JointPath, limits: Limits
+) -> tuple[float, float, Peaks]:
+    """:func:`classic_bounds`, and the path's peaks it read (for the jerk bounds)."""
     tool = (
         (slice(0, 3), "tool_speed", "tool_acceleration"),
         (slice(3, 6), "tool_angular_speed", "tool_angular_acceleration"),
@@ -107,7 +119,8 @@ def classic_bounds(robot: Robot | None, path: JointPath, limits: Limits) -> tupl
         np.asarray(limits.joint_acceleration), -np.asarray(limits.joint_acceleration_min)
     )
     rows: list[tuple[float, float, float, float]] = []  # (m1, m2, velocity limit, accel limit)
-    m1j, m2j, _ = _peaks_of(ps, path.s_end)
+    peaks = _peaks_of(ps, path.s_end)
+    m1j, m2j, _ = peaks
     for j in range(dof):
         rows.append((float(m1j[j]), float(m2j[j]), float(jv[j]), float(ja[j])))
     if robot is not None and tool_set:
@@ -156,7 +169,7 @@ def classic_bounds(robot: Robot | None, path: JointPath, limits: Limits) -> tupl
     if A <= 0 or V <= 0:  # pragma: no cover - every bound above is a positive ratio
         raise InfeasibleError(f"classic profile: the bounds V = {V:.6g}, A = {A:.6g} on the "
                               "path speed are not positive", constraint="limits")
-    return V, A
+    return V, A, peaks
 
 
 def time_law(
@@ -222,18 +235,18 @@ def time_law(
                 else "steps from and to rest at the ends")
         raise ArmtrajError(
             f"{profile.value} profile: its acceleration {step}, so it cannot honour the "
-            "joint_jerk limit; use profile quintic, or leave joint_jerk unset",
+            "joint_jerk limit; use profile scurve or quintic, or leave joint_jerk unset",
             field="joint_jerk", value=profile.value,
         )
-    V, A = classic_bounds(robot, path, limits)
+    V, A, peaks = _classic_bounds(robot, path, limits)
     if profile is Profile.SCURVE:
         from armtraj.timing.scurve import ScurveScaling
 
-        V, A, J = scurve_bounds(path, limits, V, A)
+        V, A, J = scurve_bounds(path, limits, V, A, peaks=peaks)
         return ScurveScaling(path.s_end, V, A, J), None
     scaling = fastest_scaling(TimeLaw(profile.value), path.s_end, V, A)
     if jerk and profile is Profile.QUINTIC:
-        T = max(scaling.duration, quintic_jerk_duration(path, limits))
+        T = max(scaling.duration, quintic_jerk_duration(path, limits, peaks=peaks))
         scaling = QuinticScaling(path.s_end, T)
     return scaling, None
 
@@ -286,7 +299,7 @@ def _jerk_bounds(limits: Limits) -> FloatArray:
 
 
 def scurve_bounds(
-    path: JointPath, limits: Limits, V: float, A: float
+    path: JointPath, limits: Limits, V: float, A: float, *, peaks: Peaks | None = None
 ) -> tuple[float, float, float]:
     """Bounds ``(V, A, J)`` on ṡ, |s̈| and |s⃛| under which the joint jerk limits hold too.
 
@@ -302,6 +315,7 @@ def scurve_bounds(
         limits: The limits (``joint_jerk`` on some moving joint).
         V: Speed bound of :func:`classic_bounds`, may be ``inf``.
         A: Acceleration bound of :func:`classic_bounds`.
+        peaks: The path's derivative peaks if already read (default: read here).
 
     Returns:
         ``(V, A, J)``.
@@ -309,7 +323,7 @@ def scurve_bounds(
     Raises:
         ArmtrajError: No moving joint has a jerk limit (field ``joint_jerk``).
     """
-    m1, m2, m3 = _path_peaks(path)
+    m1, m2, m3 = _path_peaks(path) if peaks is None else peaks
     jl = _jerk_bounds(limits)
     use = np.isfinite(jl) & (m1 * path.s_end > ZERO_MOTION_TOL)
     if not np.any(use):
@@ -335,7 +349,7 @@ def scurve_bounds(
     return V, A, J
 
 
-def quintic_jerk_duration(path: JointPath, limits: Limits) -> float:
+def quintic_jerk_duration(path: JointPath, limits: Limits, *, peaks: Peaks | None = None) -> float:
     """The shortest rest-to-rest quintic duration that keeps every joint within its jerk limit.
 
     With ``s = L p(t / T)``, the joint jerk ``q⃛ = q' s⃛ + 3 q'' ṡ s̈ + q''' ṡ³`` is bounded by
@@ -347,6 +361,7 @@ def quintic_jerk_duration(path: JointPath, limits: Limits) -> float:
     Args:
         path: The joint path.
         limits: Limits with ``joint_jerk`` (the smaller of the two bounds of a joint is used).
+        peaks: The path's derivative peaks if already read (default: read here).
 
     Returns:
         The duration, s (0 when no moving joint has a jerk limit).
@@ -354,7 +369,7 @@ def quintic_jerk_duration(path: JointPath, limits: Limits) -> float:
     jl = _jerk_bounds(limits)
     L = float(path.s_end)
     p1, p2, p3 = _QUINTIC_PEAKS
-    m1, m2, m3 = _path_peaks(path)
+    m1, m2, m3 = _path_peaks(path) if peaks is None else peaks
     need = m1 * L * p3 + 3.0 * m2 * L**2 * p1 * p2 + m3 * L**3 * p1**3
     with np.errstate(divide="ignore", invalid="ignore"):
         t3 = np.where(np.isfinite(jl) & (need > 0), need / jl, 0.0)
