@@ -175,6 +175,32 @@ class Limits:
         base.update({k: v for k, v in overrides.items() if v is not None})
         return cls(dof=robot.dof, **base)
 
+    @classmethod
+    def tightest(cls, items: Any) -> Limits:
+        """The limits that hold where each of ``items`` holds: bound by bound the tightest.
+
+        Upper bounds take the smallest value, lower bounds (``*_min``) the largest, joint by
+        joint; what none sets stays unset.
+
+        Args:
+            items: One or more :class:`Limits` of one dof.
+
+        Raises:
+            ArmtrajError: No limits, or different dofs.
+        """
+        lims = tuple(items)
+        if not lims or any(x.dof != lims[0].dof for x in lims):
+            raise ArmtrajError("limits: tightest() needs one or more limits of one dof",
+                               field="limits")
+        changes: dict[str, Any] = {}
+        for spec in LIMITS:
+            for fld in spec.fields:
+                vals = [np.asarray(getattr(x, fld), dtype=float) for x in lims]
+                lower = fld.endswith("_min")
+                out = np.maximum.reduce(vals) if lower else np.minimum.reduce(vals)
+                changes[fld] = float(out) if np.ndim(out) == 0 else out
+        return dataclasses.replace(lims[0], **changes)
+
     def replace(self, **changes: Any) -> Limits:
         """A copy with fields changed (``*_min`` fields are kept unless given)."""
         return dataclasses.replace(self, **changes)

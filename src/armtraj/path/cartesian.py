@@ -243,6 +243,25 @@ class CartesianPath(ABC):
         zero = np.zeros((sa.size, 3))
         return CartesianSample(T, dp, ddp, omega, zero, dddp, zero.copy())
 
+    def rate_scale(self, s: FloatArray, d1: FloatArray, d2: FloatArray) -> FloatArray:
+        """The size a second path derivative's error is measured against (IK along the path).
+
+        :func:`~armtraj.path.ik_path.joint_path_from_cartesian` holds the error of the
+        interpolated joints' second tool derivative to
+        :data:`~armtraj.tolerances.PATH_RATE_RTOL` times this: ``|x'| / s_end`` (the first
+        derivative over the path's length), the scale of a path that does not curve faster.
+
+        Args:
+            s: ``(N,)`` parameters.
+            d1: ``(N,)`` ``|[p'; ω_s]|`` there.
+            d2: ``(N,)`` ``|[p''; ω_s']|`` there.
+
+        Returns:
+            ``(N,)`` scales.
+        """
+        del s, d2
+        return d1 / self.s_end
+
     def position_deviation(self, p: ArrayLike) -> FloatArray:
         """Distance of points from the geometric curve (the line segment or the circle), m.
 

@@ -428,6 +428,12 @@ def joint_path_from_cartesian(
         math.ceil(cpath.angle / _INITIAL_STEP_RAD),
     )
     s_k = np.linspace(0.0, L, n0)
+    breaks = getattr(cpath, "breaks", None)  # a chain's zone ends: knots from the start
+    if breaks is not None:
+        b = np.asarray(breaks, dtype=float)
+        b = b[(b > 0.0) & (b < L)]
+        near = np.min(np.abs(b[:, None] - s_k[None, :]), axis=1) if b.size else b
+        s_k = np.sort(np.concatenate([s_k, b[near > 4.0 * KNOT_MIN_SPACING]]))
     lo, hi = np.asarray(robot.q_lower), np.asarray(robot.q_upper)
     for _ in range(_MAX_ROUNDS):
         cs = cpath.evaluate(s_k)
@@ -493,7 +499,8 @@ def joint_path_from_cartesian(
         x2 = np.concatenate([true.ddp, true.domega], axis=1)
         scale = np.linalg.norm(x1, axis=1)
         err_d1 = (np.linalg.norm(d1 - x1, axis=1) / scale).reshape(h.size, -1)
-        err_d2 = (np.linalg.norm(d2 - x2, axis=1) * L / scale).reshape(h.size, -1)
+        err_d2 = (np.linalg.norm(d2 - x2, axis=1)
+                  / cpath.rate_scale(s_c, scale, np.linalg.norm(x2, axis=1))).reshape(h.size, -1)
         # Error ratios and their orders in h for a quintic Hermite: 6 (pose), 5, 4 (rates).
         ratios = (
             (err_p.max(axis=1) / g_p, 6),

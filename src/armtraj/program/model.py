@@ -9,6 +9,7 @@ and options only; :func:`armtraj.program.plan_program` turns each into a move ty
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import ClassVar
@@ -28,7 +29,54 @@ __all__ = [
     "LinMove",
     "Move",
     "SplineMove",
+    "ZONE_NAMES",
+    "Zone",
 ]
+
+#: ABB RAPID's predefined zone data by name and their TCP zone radius (``pzone_tcp``), m (ABB,
+#: *Technical reference manual - RAPID Instructions, Functions and Data types*, "zonedata").
+ZONE_NAMES: dict[str, float] = {
+    "z0": 0.0003, "z1": 0.001, "z5": 0.005, "z10": 0.010, "z15": 0.015, "z20": 0.020,
+    "z30": 0.030, "z40": 0.040, "z50": 0.050, "z60": 0.060, "z80": 0.080, "z100": 0.100,
+    "z150": 0.150, "z200": 0.200,
+}
+
+
+@dataclass(frozen=True)
+class Zone:
+    """An approximation zone around a move's end point, as programmed.
+
+    At least one of the three sizes is set. Where the tool leaves this move for the next one:
+    within ``radius`` of the end point (a Cartesian corner, or the tool ball of a joint-space
+    corner), within ``angle`` of its orientation, and, for a joint-space corner (PTP or
+    spline on a side), within ``joint`` of the end configuration on every joint. Where several
+    are set, the smallest zone they allow is used. The planner reduces a zone that does not
+    fit (see ``docs/programs.md``, "Zones").
+
+    Args:
+        radius: Tool position zone, m (``blend``), or ``None``.
+        angle: Orientation zone, rad (``blend_angle_deg``), or ``None``.
+        joint: Joint zone, rad (``blend_joint_deg``), the largest joint deviation, or ``None``.
+        name: The zone as written (``"z10"``, ``"0.02"``), for reports.
+    """
+
+    radius: float | None = None
+    angle: float | None = None
+    joint: float | None = None
+    name: str = ""
+
+    @property
+    def label(self) -> str:
+        """``"z10 (10 mm)"``, ``"20 mm, 5 deg"``: how reports show the zone."""
+        parts = []
+        if self.radius is not None:
+            parts.append(f"{1e3 * self.radius:.4g} mm")
+        if self.angle is not None:
+            parts.append(f"{math.degrees(self.angle):.4g} deg")
+        if self.joint is not None:
+            parts.append(f"{math.degrees(self.joint):.4g} deg joint")
+        text = ", ".join(parts)
+        return f"{self.name} ({text})" if self.name in ZONE_NAMES else text
 
 
 class MoveKind(enum.Enum):
@@ -66,6 +114,8 @@ class Move:
         limits: The limits that hold during this move (the program's, with this move's
             overrides).
         name: Optional label from the program.
+        zone: The approximation zone at the move's end (``None``: ``fine``, a stop). Only
+            a move followed by another may have one.
     """
 
     KIND: ClassVar[MoveKind]
@@ -75,6 +125,7 @@ class Move:
     profile: Profile
     limits: Limits
     name: str = ""
+    zone: Zone | None = None
 
     @property
     def kind(self) -> MoveKind:

@@ -34,7 +34,7 @@ import logging
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -51,6 +51,7 @@ from armtraj.program.model import (
     PtpMove,
     SplineMove,
 )
+from armtraj.program.zones import ZoneUse, fit_cartesian_corner, fit_joint_corner
 from armtraj.robot.model import Robot
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -62,6 +63,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = [
     "CLASSIC_SAMPLES",
+    "Chain",
     "Plan",
     "PlannedMove",
     "Progress",
@@ -81,6 +83,38 @@ DEFAULT_PERIOD = 0.01
 
 
 @dataclass(frozen=True)
+class Chain:
+    """Moves joined by zones, planned as one path and timed as one.
+
+    Args:
+        moves: The program's moves of the chain, in order (two or more).
+        path: The chain's joint path (a ``CartesianJointPath`` along a
+            :class:`~armtraj.path.blend.BlendedCartesianPath` when every corner is a Cartesian
+            zone, else a :class:`~armtraj.path.blend.BlendedJointPath`).
+        scaling: Its time scaling.
+        result: The time-optimal solver's result for ``optimal``, else ``None``.
+        limits: The limits it was timed under: bound by bound the tightest of its moves'
+            (:meth:`~armtraj.limits.Limits.tightest`).
+        bounds: ``(len(moves) + 1,)`` where each move starts on the chain's parameter (the
+            middle of the zone before it) and ``path.s_end``.
+        t_start: Start time within the program, s.
+    """
+
+    moves: tuple[Move, ...]
+    path: JointPath
+    scaling: TimeScaling
+    result: Any
+    limits: Any
+    bounds: FloatArray
+    t_start: float
+
+    @property
+    def duration(self) -> float:
+        """Duration of the chain, s."""
+        return float(self.scaling.duration)
+
+
+@dataclass(frozen=True)
 class PlannedMove:
     """One planned move.
 
@@ -93,9 +127,14 @@ class PlannedMove:
             ``Trajectory(robot, path, scaling)``).
         optimal: The :class:`~armtraj.timing.topp.TimeOptimalResult` for ``optimal`` moves (its
             ``grid`` and ``active`` name the binding constraint along s), else ``None``
-            (also ``trajectory.result``).
+            (also ``trajectory.result``). A move of a chain (``chain`` set) shares its
+            chain's result, whose ``s`` is the chain's parameter.
         t_start: Start time within the program, s.
         compute_time: Wall time spent planning this move, s.
+        chain: For a move joined to its neighbours by zones, the :class:`Chain` it is part
+            of (``path`` and ``trajectory`` are then the move's share of the chain's, from
+            the middle of the zone before it to the middle of the zone after it); else
+            ``None``.
     """
 
     move: Move
@@ -105,6 +144,7 @@ class PlannedMove:
     optimal: TimeOptimalResult | None
     t_start: float
     compute_time: float
+    chain: Chain | None = None
 
     @property
     def duration(self) -> float:
@@ -126,12 +166,16 @@ class Plan:
         moves: The planned moves, in order.
         trajectory: The :class:`~armtraj.trajectory.TrajectorySequence` of all moves.
         compute_time: Wall time of the planning, s.
+        zones: What became of each programmed zone (:class:`~armtraj.program.zones.ZoneUse`,
+            in move order): its radius in use, why it was reduced or became a stop, the time
+            in it.
     """
 
     program: Program
     moves: tuple[PlannedMove, ...]
     trajectory: Any
     compute_time: float
+    zones: tuple[ZoneUse, ...] = ()
 
     @property
     def robot(self) -> Robot:
@@ -300,6 +344,188 @@ def _require_setpoints(program: Program, out: list[PlannedMove], duration: float
                    seconds_per_sample=SETPOINT_SECONDS, cause=cause, hint=hint)
 
 
+def _move_path(robot: Robot, move: Move, q: FloatArray, g_p: float) -> JointPath:
+    """The move's own joint path from ``q`` (errors name the move)."""
+    try:
+        return move_type(move, np.asarray(robot.fk(q))).joint_path(robot, q, g_p=g_p,
+                                                                    move=move.number)
+    except ArmtrajError as exc:
+        raise _reraise(exc, move) from None
+
+
+def _chain_u(path: Any, piece: int, s_own: float) -> float:
+    """Piece ``piece``'s own parameter ``s_own`` on the chain's parameter."""
+    from armtraj.path.blend import BlendedJointPath
+
+    if not isinstance(path, BlendedJointPath):
+        return float(s_own)
+    return float(path.breaks[2 * piece] + (s_own - path._s0[piece]) / path.scales[piece])
+
+
+@dataclass
+class _Piece:
+    """A piece of a chain: a joint path covering one move or a Cartesian run of several."""
+
+    moves: list[Move]
+    path: Any
+    ends: list[float]  # where each of its moves ends on its own parameter (last: s_end)
+    zones: list[tuple[ZoneUse, float, float]]  # its Cartesian zones and their own ranges
+    last_length: float  # own parameter length of its last move (its cap is half of it)
+    first_length: float
+
+
+def _pieces(program: Program, moves: list[Move], paths: list[JointPath],
+            uses: list[ZoneUse]) -> list[_Piece]:
+    """The pieces of a chain whose corners are ``uses``: Cartesian runs joined in one IK path."""
+    from armtraj.path.blend import BlendedCartesianPath
+    from armtraj.path.ik_path import joint_path_from_cartesian
+
+    robot = program.robot
+    out: list[_Piece] = []
+    k = 0
+    while k < len(moves):
+        j = k
+        while j < len(uses) and uses[j].kind == "cartesian":
+            j += 1
+        if j == k:
+            p = paths[k]
+            out.append(_Piece([moves[k]], p, [p.s_end], [], p.s_end, p.s_end))
+            k += 1
+            continue
+        run = [paths[i].cartesian for i in range(k, j + 1)]  # type: ignore[attr-defined]
+        radii = [uses[i].radius for i in range(k, j)]
+        chain = BlendedCartesianPath(run, radii)
+        first = moves[k]
+        try:
+            jp = joint_path_from_cartesian(robot, chain, paths[k].evaluate(0.0).q[0],
+                                           g_p=program.g_p, move=first.number)
+        except ArmtrajError as exc:
+            s_fail = exc.details.get("s")
+            at = first
+            if isinstance(s_fail, float):
+                idx = int(np.clip(np.searchsorted(chain.breaks[1::2], s_fail), 0, j - k))
+                at = moves[k + idx]
+            raise _reraise(exc, at) from None
+        ends = [float(chain.breaks[2 * i + 1] + 0.5 * chain.zones[i].length)
+                for i in range(j - k)] + [jp.s_end]
+        zr = [(uses[k + i], float(chain.breaks[2 * i + 1]), float(chain.breaks[2 * i + 2]))
+              for i in range(j - k)]
+        out.append(_Piece(moves[k:j + 1], jp, ends, zr, run[-1].s_end, run[0].s_end))
+        k = j + 1
+    return out
+
+
+def _plan_chain(program: Program, moves: list[Move], q: FloatArray, t_start: float
+                ) -> tuple[list[PlannedMove], list[ZoneUse], FloatArray]:
+    """Plan moves joined by zones: per-move paths, fitted corners, chain paths, one timing each.
+
+    Returns the planned moves (each its chain's share), the zones' outcomes and the end
+    configuration.
+    """
+    from armtraj.limits import Limits
+    from armtraj.motion.kinds import time_law
+    from armtraj.path.blend import BlendedJointPath, PathWindow
+    from armtraj.timing.window import ScalingWindow, times_at
+    from armtraj.trajectory.moves import MoveTrajectory
+
+    robot = program.robot
+    t0 = time.perf_counter()
+    paths: list[JointPath] = []
+    for m in moves:
+        paths.append(_move_path(robot, m, q, program.g_p))
+        q = np.asarray(paths[-1].evaluate(paths[-1].s_end).q[0], dtype=float)
+    # Cartesian corners first (they decide the runs), joint corners on the final pieces
+    uses: list[ZoneUse] = []
+    r_before = 0.0
+    for k in range(len(moves) - 1):
+        zone = moves[k].zone
+        assert zone is not None
+        ca = getattr(paths[k], "cartesian", None)
+        cb = getattr(paths[k + 1], "cartesian", None)
+        if ca is not None and cb is not None:
+            use = fit_cartesian_corner(moves[k], zone, ca, cb, r_before)
+        else:
+            use = ZoneUse(moves[k].index, zone, "joint", 0.0)
+        uses.append(use)
+        r_before = use.radius if use.kind == "cartesian" else 0.0
+    pieces = _pieces(program, moves, paths, uses)
+    # joint corners between pieces
+    joins: list[ZoneUse] = []
+    for a, b in zip(pieces[:-1], pieces[1:], strict=True):
+        m = a.moves[-1]
+        k = moves.index(m)
+        if uses[k].kind == "stop":
+            joins.append(uses[k])
+            continue
+        assert m.zone is not None
+        use = fit_joint_corner(robot, m, m.zone, a.path, b.path, 0.5 * a.last_length,
+                               0.5 * b.first_length)
+        uses[k] = use
+        joins.append(use)
+    # groups of pieces between stops: each one path, one timing
+    planned: list[PlannedMove] = []
+    timed: dict[int, ZoneUse] = {}
+    g0 = 0
+    t = t_start
+    for g1 in range(len(pieces)):
+        if g1 < len(pieces) - 1 and joins[g1].kind != "stop":
+            continue
+        group = pieces[g0:g1 + 1]
+        gj = joins[g0:g1]
+        if len(group) == 1:
+            path: Any = group[0].path
+        else:
+            path = BlendedJointPath([pc.path for pc in group], [u.windows for u in gj])
+        bounds = [0.0]
+        zone_u: list[tuple[ZoneUse, float, float]] = []
+        for i, pc in enumerate(group):
+            for e in pc.ends[:-1]:
+                bounds.append(_chain_u(path, i, e))
+            for use, u0, u1 in pc.zones:
+                zone_u.append((use, _chain_u(path, i, u0), _chain_u(path, i, u1)))
+            if i < len(group) - 1:
+                z0, z1 = float(path.breaks[2 * i + 1]), float(path.breaks[2 * i + 2])
+                bounds.append(0.5 * (z0 + z1))
+                zone_u.append((gj[i], z0, z1))
+        bounds.append(float(path.s_end))
+        gmoves = [m for pc in group for m in pc.moves]
+        limits = Limits.tightest(m.limits for m in gmoves)
+        try:
+            scaling, result = time_law(robot, path, limits, gmoves[0].profile)
+        except ArmtrajError as exc:
+            s_fail = exc.details.get("s")
+            at = gmoves[0]
+            if isinstance(s_fail, float):
+                at = gmoves[int(np.clip(np.searchsorted(bounds, s_fail) - 1, 0,
+                                        len(gmoves) - 1))]
+            raise _reraise(exc, at) from None
+        ub = np.asarray(bounds)
+        tb = times_at(scaling, ub)
+        tb[0], tb[-1] = 0.0, scaling.duration
+        chain = Chain(tuple(gmoves), path, scaling, result, limits, frozen(ub), t)
+        if zone_u:
+            tz = times_at(scaling, np.array([[u0, u1] for _u, u0, u1 in zone_u]).ravel())
+            for n, (use, u0, u1) in enumerate(zone_u):
+                timed[use.move] = replace(use.timed(t + tz[2 * n], t + tz[2 * n + 1]),
+                                          u_range=(u0, u1))
+        dt_each = (time.perf_counter() - t0) / len(moves)
+        for i, m in enumerate(gmoves):
+            if len(gmoves) == 1:
+                traj = MoveTrajectory(robot, path, scaling, profile=m.profile, result=result)
+            else:
+                pw = PathWindow(path, ub[i], ub[i + 1])
+                sw = ScalingWindow(scaling, tb[i], tb[i + 1], ub[i], ub[i + 1])
+                traj = MoveTrajectory(robot, pw, sw, profile=m.profile)
+            planned.append(PlannedMove(move=m, path=traj.path, scaling=traj.scaling,
+                                       trajectory=traj, optimal=result if len(gmoves) == 1
+                                       else None, t_start=t + tb[i], compute_time=dt_each,
+                                       chain=chain if len(gmoves) > 1 else None))
+        t += scaling.duration
+        g0 = g1 + 1
+    out_uses = [timed.get(u.move, u) for u in uses]
+    return planned, out_uses, q
+
+
 def plan_program(program: Program, *, progress: Progress | None = None,
                  budget: Budget | None = None) -> Plan:
     """Plan every move of a program.
@@ -335,7 +561,28 @@ def plan_program(program: Program, *, progress: Progress | None = None,
     out: list[PlannedMove] = []
     t_start = 0.0
     n = len(program.moves)
-    for move in program.moves:
+    zones: list[ZoneUse] = []
+    moves = list(program.moves)
+    k = 0
+    while k < n:
+        j = k
+        while moves[j].zone is not None and j + 1 < n:
+            j += 1
+        if j > k:
+            planned, uses, q = _plan_chain(program, moves[k:j + 1], q, t_start)
+            out.extend(planned)
+            zones.extend(uses)
+            t_start = planned[-1].t_start + planned[-1].duration
+            if log.isEnabledFor(logging.INFO):
+                log.info("planned %s to %s as a chain: %.6g s", moves[k].label, moves[j].label,
+                         sum(p.duration for p in planned))
+            _require_setpoints(program, out, t_start, budget)
+            if progress is not None:
+                progress(len(out) / n, f"planned {moves[j].label}")
+            k = j + 1
+            continue
+        move = moves[k]
+        k += 1
         t0 = time.perf_counter()
         T0 = np.asarray(robot.fk(q))
         try:
@@ -370,6 +617,7 @@ def plan_program(program: Program, *, progress: Progress | None = None,
         moves=tuple(out),
         trajectory=seq,
         compute_time=time.perf_counter() - t_all,
+        zones=tuple(zones),
     )
 
 

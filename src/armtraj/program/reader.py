@@ -29,6 +29,7 @@ from armtraj.errors import ArmtrajError, ProgramError
 from armtraj.limit_registry import LIMITS, LimitKind, limit_spec, program_keys
 from armtraj.limits import Limits
 from armtraj.program.model import (
+    ZONE_NAMES,
     CircMove,
     LinMove,
     Move,
@@ -37,6 +38,7 @@ from armtraj.program.model import (
     Program,
     PtpMove,
     SplineMove,
+    Zone,
 )
 from armtraj.program.validation import Validator, show, suggest
 from armtraj.program.yamlmarks import MarkedDict, line_of, load_marked
@@ -62,13 +64,19 @@ PROGRAM_KEYS = (
     "tolerances",
     "start",
     "moves",
+    "blend",
+    "blend_angle_deg",
+    "blend_joint_deg",
 )
+#: The zone keys of a move (and of the program, as the default of every move but the last).
+_ZONE_KEYS = ("blend", "blend_angle_deg", "blend_joint_deg")
 #: Keys of a program's ``limits:`` (the registry's: every limit in SI and its degree form).
 _LIMIT_KEYS = program_keys()
 #: A move's own limit keys and the limits they set.
 _MOVE_LIMIT_KEYS = (("speed", "tool_speed"), ("acceleration", "tool_acceleration"))
 _KINDS = ("ptp", "lin", "circ", "spline")
-_OVERRIDES = ("speed", "acceleration", "velocity_scale", "acceleration_scale", "profile", "name")
+_OVERRIDES = ("speed", "acceleration", "velocity_scale", "acceleration_scale", "profile",
+              "name") + _ZONE_KEYS
 #: Keys allowed in a move (exactly one of ptp, lin, circ, spline).
 MOVE_KEYS = _KINDS + _OVERRIDES
 _POSE_KEYS = ("xyz", "rpy", "rpy_deg", "quaternion")
@@ -264,7 +272,8 @@ class _Reader(Validator):
             raise self.fail(doc, "limits", "limits", exc.message) from None
 
     # ------------------------------------------------------------------ moves
-    def move(self, moves: list[Any], i: int, default: Profile, limits: Limits) -> Move:
+    def move(self, moves: list[Any], i: int, default: Profile, limits: Limits,
+             zone: Zone | None = None) -> Move:
         path = f"moves[{i}]"
         item = moves[i]
         if not isinstance(item, dict):
@@ -288,12 +297,24 @@ class _Reader(Validator):
         )
         name = self.text(d, "name", f"{path}.name", i) if "name" in d else ""
         lim = self.move_limits(d, path, limits, i)
+        last = i == len(moves) - 1
+        own = [k for k in _ZONE_KEYS if k in d]
+        if own:
+            zone = self.zone(d, path, i)
+            if last and zone is not None:
+                raise self.fail(d, own[0], f"{path}.{own[0]}", "a zone on the last move: the "
+                                "program ends there at rest, there is no next move to blend "
+                                "into; remove it (or use blend: fine)", value=d[own[0]],
+                                expected="fine on the last move", move=i)
+        elif last:
+            zone = None
         common: dict[str, Any] = {
             "index": i,
             "line": line,
             "profile": profile,
             "limits": lim,
             "name": name,
+            "zone": zone,
         }
         body_path = f"{path}.{kind}"
         body = self.mapping(d, kind, body_path, i)
@@ -402,6 +423,53 @@ class _Reader(Validator):
             rows.append(q)
         return SplineMove(joints=frozen(np.array(rows)), **common)
 
+    def zone(self, d: MarkedDict, path: str, move: int | None = None) -> Zone | None:
+        """The zone keys of ``d`` (a move, or the program): a :class:`Zone`, ``None`` for fine.
+
+        ``blend`` is a radius in m (>= 0; 0 is ``fine``), an ABB zone name (``z0`` ... ``z200``)
+        or ``fine``; ``blend_angle_deg`` in (0, 180] and ``blend_joint_deg`` in (0, 360].
+        """
+        pre = f"{path}." if path else ""
+        radius: float | None = None
+        name = ""
+        if "blend" in d:
+            v = d["blend"]
+            names = ["fine", *ZONE_NAMES]
+            if isinstance(v, str):
+                key = v.strip().lower()
+                if key == "fine":
+                    name = "fine"
+                elif key in ZONE_NAMES:
+                    radius, name = ZONE_NAMES[key], key
+                else:
+                    near = suggest(key, names)
+                    hint = f" (did you mean '{near}'?)" if near else ""
+                    raise self.fail(d, "blend", f"{pre}blend",
+                                    f"unknown zone {show(v)}{hint}; expected a radius in m "
+                                    f"(>= 0) or one of {', '.join(names)}",
+                                    value=v, expected="a radius (m) or " + ", ".join(names),
+                                    move=move)
+            else:
+                radius = self.number(d, "blend", f"{pre}blend", "m, or a zone name: "
+                                     + ", ".join(names), low=0.0, high=10.0, move=move)
+                name = f"{radius:g}"
+                if radius == 0.0:
+                    radius, name = None, "fine"
+        angle = (math.radians(self.number(d, "blend_angle_deg", f"{pre}blend_angle_deg", "deg",
+                                          positive=True, high=180.0, move=move))
+                 if "blend_angle_deg" in d else None)
+        joint = (math.radians(self.number(d, "blend_joint_deg", f"{pre}blend_joint_deg", "deg",
+                                          positive=True, high=360.0, move=move))
+                 if "blend_joint_deg" in d else None)
+        if name == "fine" and (angle is not None or joint is not None):
+            key = "blend_angle_deg" if angle is not None else "blend_joint_deg"
+            raise self.fail(d, key, f"{pre}{key}", "a zone size with blend: fine (a stop); "
+                            "give blend a radius or a zone name, or leave it out",
+                            value=d[key], expected="no zone size with fine", move=move)
+        if radius is None and angle is None and joint is None:
+            return None
+        return Zone(radius=radius, angle=angle, joint=joint, name=name)
+
     def move_limits(self, d: MarkedDict, path: str, limits: Limits, i: int) -> Limits:
         changes: dict[str, Any] = {}
         for key, name in _MOVE_LIMIT_KEYS:
@@ -508,7 +576,24 @@ class _Reader(Validator):
         moves = doc["moves"]
         if not isinstance(moves, list) or not moves:
             raise self.wrong(doc, "moves", "moves", "a non-empty list of moves", moves)
-        out = tuple(self.move(moves, i, profile, limits) for i in range(len(moves)))
+        default_zone = self.zone(doc, "")
+        out = tuple(self.move(moves, i, profile, limits, default_zone)
+                    for i in range(len(moves)))
+        for a, b in zip(out[:-1], out[1:], strict=True):
+            if a.zone is not None and a.profile is not b.profile:
+                item = moves[a.index]
+                key = next((k for k in _ZONE_KEYS if isinstance(item, dict) and k in item),
+                           None)
+                where: Any = item if key is not None else doc
+                key = key or next(k for k in _ZONE_KEYS if k in doc)
+                raise self.fail(
+                    where, key, f"moves[{a.index}].{key}",
+                    f"cannot blend into move {b.number}: a chain of blended moves is timed as "
+                    f"one, with one profile, but move {a.number} is {a.profile.value} and move "
+                    f"{b.number} {b.profile.value}; give them one profile or end move "
+                    f"{a.number} with blend: fine",
+                    value=a.profile.value, expected=f"profile {a.profile.value} on move "
+                    f"{b.number}", move=a.index)
         name = self.text(doc, "name", "name") if "name" in doc else Path(self.source).stem
         if "description" in doc and not isinstance(doc["description"], str):
             raise self.wrong(doc, "description", "description", "a string", doc["description"])

@@ -1,0 +1,270 @@
+"""Chains of blended moves: the zones a program asks for, fitted to its geometry, as one path.
+
+A move with a zone (``blend``, ``blend_angle_deg``, ``blend_joint_deg``) runs into the next one
+without stopping; a run of such moves is a *chain*, planned as one joint path and timed as one
+(:func:`plan_chain`). Each corner of a chain is fitted here:
+
+* **Cartesian corners** (LIN or CIRC on both sides): the zone's half-window along both paths is
+  the programmed radius, reduced to half of the shorter neighbour (as ABB and KUKA do), to the
+  stretch within which each side turns by at most ``blend_angle_deg``, and to a quarter turn
+  of the orientation per side; the corner curve is :class:`~armtraj.path.blend.CartesianZone`'s.
+  A run of Cartesian moves so joined is one :class:`~armtraj.path.blend.BlendedCartesianPath`,
+  followed by one IK along it.
+* **Joint corners** (a PTP or spline on a side, or both): each side's window is the stretch of
+  its own path within which the tool stays within ``blend`` of the corner point, turns by at
+  most ``blend_angle_deg`` and moves every joint by at most ``blend_joint_deg`` (those given),
+  at most half of that move; the two sides are cross-faded in joint space
+  (:class:`~armtraj.path.blend.BlendedJointPath`). When ``blend`` is given, the blended tool
+  path is verified to stay within it (FK at 65 points) and the windows are shrunk by 0.7
+  until it does.
+
+A corner that cannot blend is a stop, and the chain is split there: a reversal (the tool would
+turn back on itself), a pure reorientation (no arc length), a joint zone on a Cartesian corner
+(``blend_joint_deg`` alone), a window of zero length. Every corner's outcome is a
+:class:`ZoneUse`: the programmed and used sizes, why they differ, and after timing the time
+spent in the zone.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from armtraj._typing import FloatArray
+from armtraj.errors import ArmtrajError
+from armtraj.path.blend import smoothstep7
+from armtraj.path.cartesian import rotation_angle
+
+if TYPE_CHECKING:  # pragma: no cover
+    from armtraj.path.base import JointPath
+    from armtraj.program.model import Move, Zone
+    from armtraj.robot.model import Robot
+
+__all__ = ["ZoneUse", "fit_cartesian_corner", "fit_joint_corner"]
+
+#: Largest orientation change per side inside a Cartesian zone, rad: the quaternions of both
+#: sides stay in one hemisphere of the corner's, so the blend never flips.
+MAX_ZONE_TURN = 0.5 * math.pi
+#: Factor the windows of a joint corner shrink by while the blended tool leaves the ball.
+_SHRINK = 0.7
+_MAX_SHRINKS = 12
+
+
+@dataclass(frozen=True)
+class ZoneUse:
+    """What became of the zone programmed at the end of a move.
+
+    Attributes:
+        move: 0-based index of the move the zone ends (the corner into move ``move + 1``).
+        programmed: The zone as programmed.
+        kind: ``"cartesian"``, ``"joint"`` or ``"stop"`` (the corner became a stop).
+        radius: The zone's radius in use, m: the half-window along both paths of a Cartesian
+            corner; for a joint corner the largest distance of the blended tool from the
+            corner point; 0 for a stop.
+        reason: Why the zone differs from the programmed one (``""`` when it does not).
+        windows: The windows on the two sides' own path parameters.
+        t_in: When the tool enters the zone, s from the start of the plan (NaN for a stop).
+        t_out: When it leaves it.
+        u_range: The zone's stretch of its chain's parameter.
+    """
+
+    move: int
+    programmed: Zone
+    kind: str
+    radius: float
+    reason: str = ""
+    windows: tuple[float, float] = (0.0, 0.0)
+    t_in: float = math.nan
+    t_out: float = math.nan
+    u_range: tuple[float, float] = field(default=(math.nan, math.nan))
+
+    @property
+    def reduced(self) -> bool:
+        """Whether the zone is smaller than programmed (or a stop)."""
+        return bool(self.reason)
+
+    @property
+    def time_in_zone(self) -> float:
+        """Time the tool spends in the zone, s (0 for a stop)."""
+        return 0.0 if self.kind == "stop" else float(self.t_out - self.t_in)
+
+    def timed(self, t_in: float, t_out: float) -> ZoneUse:
+        """The same with the zone's entry and exit times."""
+        return replace(self, t_in=float(t_in), t_out=float(t_out))
+
+    def as_dict(self) -> dict[str, Any]:
+        """A JSON-ready mapping (moves counted from 1, mm and degrees as in the program)."""
+        z = self.programmed
+        return {
+            "move": self.move + 1,
+            "into_move": self.move + 2,
+            "programmed": z.label,
+            "programmed_radius_mm": None if z.radius is None else 1e3 * z.radius,
+            "programmed_angle_deg": None if z.angle is None else math.degrees(z.angle),
+            "programmed_joint_deg": None if z.joint is None else math.degrees(z.joint),
+            "kind": self.kind,
+            "used_radius_mm": 1e3 * self.radius,
+            "reduced": self.reduced,
+            "reason": self.reason,
+            "time_in_zone_s": self.time_in_zone,
+        }
+
+
+def _mm(x: float) -> str:
+    return f"{1e3 * x:.4g} mm"
+
+
+def fit_cartesian_corner(move: Move, zone: Zone, A: Any, B: Any,
+                         r_before: float) -> ZoneUse:
+    """The radius of a Cartesian corner (see the module docstring), or a stop.
+
+    Args:
+        move: The move the zone ends.
+        zone: Its programmed zone.
+        A: The move's :class:`~armtraj.path.cartesian.CartesianPath`.
+        B: The next move's.
+        r_before: The radius used at A's start (0 if none): the two zones of A must not
+            overlap, which the half rule guarantees.
+
+    Returns:
+        The :class:`ZoneUse` (kind ``"cartesian"`` or ``"stop"``).
+    """
+    from armtraj.path.blend import CartesianZone
+
+    nxt = move.number + 1
+    if A.is_reorientation or B.is_reorientation:
+        which = move.number if A.is_reorientation else nxt
+        return ZoneUse(move.index, zone, "stop", 0.0,
+                       f"stop: move {which} is a pure reorientation (no path to blend along)")
+    if zone.radius is None and zone.angle is None:
+        return ZoneUse(move.index, zone, "stop", 0.0,
+                       "stop: blend_joint_deg sizes joint-space corners; a LIN/CIRC corner "
+                       "needs blend (m) or blend_angle_deg")
+    caps: list[tuple[float, str]] = []
+    if zone.radius is not None:
+        caps.append((zone.radius, ""))
+    caps.append((0.5 * A.s_end, f"half of move {move.number} ({_mm(A.s_end)} long)"))
+    caps.append((0.5 * B.s_end, f"half of move {nxt} ({_mm(B.s_end)} long)"))
+    for path, num in ((A, move.number), (B, nxt)):
+        rate = path.angle / path.s_end
+        if rate > 0:
+            if zone.angle is not None:
+                caps.append((zone.angle / rate, f"move {num} turns by "
+                             f"{math.degrees(zone.angle):.4g} deg within it"
+                             if zone.radius is not None else ""))
+            caps.append((MAX_ZONE_TURN / rate, f"move {num} turns by 90 deg within it"))
+    r, why = min(caps, key=lambda c: c[0])
+    if not math.isfinite(r):
+        return ZoneUse(move.index, zone, "stop", 0.0,
+                       "stop: blend_angle_deg on moves that do not turn sets no zone; give "
+                       "blend (m)")
+    reason = f"reduced to {_mm(r)}: {why}" if why else ""
+    try:
+        CartesianZone.between(A, B, r)
+    except ArmtrajError as exc:
+        if exc.details.get("reason") == "reversal":
+            return ZoneUse(move.index, zone, "stop", 0.0,
+                           f"stop: the path turns back at the end of move {move.number}")
+        raise
+    del r_before  # the half rule keeps the zones of one move apart
+    return ZoneUse(move.index, zone, "cartesian", float(r), reason, (float(r), float(r)))
+
+
+def _tool(robot: Robot, q: FloatArray) -> FloatArray:
+    return np.asarray(robot.fk(q))
+
+
+def _window(robot: Robot, path: JointPath, zone: Zone, at_end: bool, cap: float
+            ) -> tuple[float, str]:
+    """The largest window (own parameter, <= ``cap``) of ``path`` at its end or start.
+
+    Within it the tool stays within ``zone.radius`` of the corner point, turns by at most
+    ``zone.angle`` and every joint moves by at most ``zone.joint`` (those set): the first
+    crossing of any of them on 65 samples, refined by 40 bisections.
+    """
+    corner = path.s_end if at_end else 0.0
+    q_c = path.evaluate(corner).q[0]
+    T_c = _tool(robot, q_c)
+
+    def excess(d: FloatArray) -> FloatArray:
+        s = corner - d if at_end else d
+        q = path.evaluate(np.clip(s, 0.0, path.s_end)).q
+        out = np.full(d.size, -np.inf)
+        if zone.joint is not None:
+            out = np.maximum(out, np.max(np.abs(q - q_c), axis=1) / zone.joint - 1.0)
+        if zone.radius is not None or zone.angle is not None:
+            T = _tool(robot, q)
+            if zone.radius is not None:
+                out = np.maximum(out, np.linalg.norm(T[:, :3, 3] - T_c[:3, 3], axis=1)
+                                 / zone.radius - 1.0)
+            if zone.angle is not None:
+                out = np.maximum(out, rotation_angle(T, T_c) / zone.angle - 1.0)
+        return out
+
+    d = np.linspace(0.0, cap, 65)
+    e = excess(d)
+    over = np.nonzero(e[1:] > 0.0)[0]
+    if over.size == 0:
+        return cap, "cap"
+    lo, hi = float(d[over[0]]), float(d[over[0] + 1])
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        if excess(np.array([mid]))[0] > 0.0:
+            hi = mid
+        else:
+            lo = mid
+    return lo, ""
+
+
+def fit_joint_corner(robot: Robot, move: Move, zone: Zone, A: JointPath, B: JointPath,
+                     cap_a: float, cap_b: float) -> ZoneUse:
+    """The windows of a joint-space corner (see the module docstring), or a stop.
+
+    Args:
+        robot: The robot.
+        move: The move the zone ends.
+        zone: Its programmed zone.
+        A: The joint path the zone leaves (its end is the corner).
+        B: The joint path it enters.
+        cap_a: Largest window on A's parameter (half of the move's own part of A).
+        cap_b: Largest window on B's.
+
+    Returns:
+        The :class:`ZoneUse` (kind ``"joint"`` or ``"stop"``); ``radius`` is the blended
+        tool's largest distance from the corner point.
+    """
+    nxt = move.number + 1
+    da, why_a = _window(robot, A, zone, True, cap_a)
+    db, why_b = _window(robot, B, zone, False, cap_b)
+    reasons = []
+    if why_a == "cap" and zone.radius is not None:
+        reasons.append(f"half of move {move.number}")
+    if why_b == "cap" and zone.radius is not None:
+        reasons.append(f"half of move {nxt}")
+    if da <= 0.0 or db <= 0.0:
+        return ZoneUse(move.index, zone, "stop", 0.0,
+                       "stop: the zone is empty on one side of the corner")
+    q_c = A.evaluate(A.s_end).q[0]
+    p_c = _tool(robot, q_c)[:3, 3]
+    sig = np.linspace(0.0, 1.0, 65)
+    w = smoothstep7(sig)[0][:, None]
+    dist = 0.0
+    for _ in range(_MAX_SHRINKS):
+        qa = A.evaluate(A.s_end - da + sig * da).q
+        qb = B.evaluate(sig * db).q
+        q = (1.0 - w) * qa + w * qb
+        dist = float(np.max(np.linalg.norm(_tool(robot, q)[:, :3, 3] - p_c, axis=1)))
+        if zone.radius is None or dist <= zone.radius * (1.0 + 1e-9):
+            break
+        da, db = _SHRINK * da, _SHRINK * db
+        reasons = [f"shrunk until the joint-space blend keeps the tool within {_mm(zone.radius)}"]
+    else:
+        return ZoneUse(move.index, zone, "stop", 0.0,
+                       f"stop: the joint-space blend leaves the {_mm(zone.radius or 0.0)} zone")
+    reason = ""
+    if reasons:
+        reason = f"reduced to {_mm(dist)}: " + ", ".join(reasons)
+    return ZoneUse(move.index, zone, "joint", dist, reason, (float(da), float(db)))
