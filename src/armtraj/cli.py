@@ -398,6 +398,20 @@ def cmd_robots(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """``armtraj sweep STUDY -o DIR``: every case of a study, as a table (docs/studies.md)."""
+    from armtraj.study import PoolBackend, RayBackend, run_study
+
+    backend = PoolBackend(args.jobs) if args.ray is None else RayBackend(args.ray)
+    r = run_study(args.study, args.output, backend=backend, yes=args.yes, force=args.force,
+                  restart=args.restart, report=not args.no_report)
+    c = r.counts
+    print(f"swept {r.table.num_rows} cases: ok {c['ok']}, error {c['error']}, crash "
+          f"{c['crash']}, lost {c['lost']} (ran {r.ran}, reused {r.reused}, "
+          f"{r.throughput:.3g} cases/s on {r.backend}) -> {args.output}")
+    return 0
+
+
 def _demo_kinematics() -> None:
     """Print the PUMA 560's FK at the paper's nominal pose and all its IK branches."""
     import numpy as np
@@ -444,6 +458,16 @@ def _positive_float(text: str) -> float:
 
 def _nonneg_float(text: str) -> float:
     return _number(text, lower=0.0, strict=False, what=">= 0")
+
+
+def _positive_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return v
 
 
 def _vector3(text: str) -> tuple[float, float, float]:
@@ -646,6 +670,21 @@ def _parser() -> _Parser:
     sr = command("reproduce", "the paper's experiment end to end")
     _common(sr, outputs=True, budget=False)
     sr.set_defaults(func=cmd_reproduce)
+
+    sw = command("sweep", "run a study: many programs and parameter variations, as a table")
+    sw.add_argument("study", help="study file (.yaml, see docs/studies.md)")
+    _common(sw, outputs=True, budget=False)
+    sw.add_argument("--jobs", type=_positive_int, default=None, metavar="N",
+                    help="worker processes of the local pool (default: the machine's cores)")
+    sw.add_argument("--ray", default=None, metavar="ADDRESS",
+                    help="run on Ray: 'auto' (this machine's cluster, else a local instance) "
+                    "or a cluster's address; needs pip install 'armtraj[ray]'")
+    sw.add_argument("--yes", action="store_true",
+                    help="accept a study of more than 10,000,000 cases")
+    sw.add_argument("--restart", action="store_true",
+                    help="discard the rows of earlier runs in this output folder and run all")
+    sw.add_argument("--no-report", action="store_true", help="write no summary.html")
+    sw.set_defaults(func=cmd_sweep)
 
     sb = command("robots", "list the built-in robots (or the named ones) with their sources")
     sb.add_argument(
