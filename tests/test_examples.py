@@ -10,7 +10,9 @@ from armtraj.cli import main
 from armtraj.program import MoveKind, plan_program, read_program
 from armtraj.tolerances import LIMIT_RTOL
 
-EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "examples").glob("*.yaml"))
+# The studies (*study*.yaml) are not programs: tests/test_study.py reads and runs them (reduced).
+EXAMPLES = sorted(p for p in (Path(__file__).resolve().parents[1] / "examples").glob("*.yaml")
+                  if "study" not in p.name)
 
 
 def test_examples_cover_every_move_kind_and_form():

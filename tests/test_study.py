@@ -18,7 +18,15 @@ import pytest
 
 from armtraj.cli import main
 from armtraj.errors import ProgramError
-from armtraj.study import PoolBackend, Status, StudyError, parse_study, read_table, run_study
+from armtraj.study import (
+    PoolBackend,
+    Status,
+    StudyError,
+    parse_study,
+    read_study,
+    read_table,
+    run_study,
+)
 from armtraj.study.run import work_folder
 from armtraj.study.table import FIXED_COLUMNS
 
@@ -203,3 +211,20 @@ def test_type_mismatch_names_the_field_value_and_expected(tmp_path):
         run_study(_study(tmp_path, "vary:\n  limits.tool_speed: [fast]\n"), tmp_path / "o")
     assert isinstance(e.value, ProgramError) and e.value.field == "vary.limits.tool_speed"
     assert "'fast'" in e.value.message and "tool_speed" in e.value.message
+
+
+def test_the_example_study_reads_and_a_reduced_case_of_it_runs(tmp_path):
+    """examples/*study*.yaml (not in test_examples.py: a study is not a program): each reads,
+    and its first case with one value per parameter runs; the full example takes a minute."""
+    import dataclasses
+
+    examples = sorted(PAPER.parent.glob("*study*.yaml"))
+    assert examples
+    for path in examples:
+        s = read_study(path)
+        assert s.n_cases > 1
+        one = dataclasses.replace(s, parameters=tuple(
+            dataclasses.replace(p, values=p.values[-1:]) for p in s.parameters))
+        r = run_study(one, tmp_path / path.stem, backend=PoolBackend(1), progress=False,
+                      report=False)
+        assert r.counts["ok"] == 1, r.table.column("error_message").to_pylist()

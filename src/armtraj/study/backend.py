@@ -115,6 +115,11 @@ def _worker_init() -> None:
     # Ctrl-C goes to the whole process group: the parent alone decides to stop, and then
     # stops the workers itself (they would otherwise print a traceback each and break the pool).
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # and a worker the parent stops (SIGTERM) just ends, whatever handler it inherited by fork
+    for name in ("SIGTERM", "SIGHUP"):
+        sig = getattr(signal, name, None)
+        if sig is not None:
+            signal.signal(sig, signal.SIG_DFL)
 
 
 def run_tasks(
@@ -157,9 +162,16 @@ def _new_pool(workers: int) -> ProcessPoolExecutor:
                                initializer=_worker_init)
 
 
-def _stop_pool(ex: ProcessPoolExecutor) -> None:
-    """Stop a pool now: cancel what has not started, end the workers that are running."""
-    procs = list(getattr(ex, "_processes", {}).values())  # no public handle on the workers
+def _stop_pool(ex: ProcessPoolExecutor, *, now: bool = True) -> None:
+    """Stop a pool.
+
+    Without ``now`` (all ran) the workers exit by themselves; with it, what has not started is
+    cancelled and the workers that are running are ended.
+    """
+    if not now:
+        ex.shutdown(wait=True)
+        return
+    procs = list((getattr(ex, "_processes", None) or {}).values())  # no public handle on them
     ex.shutdown(wait=False, cancel_futures=True)
     for p in procs:
         if p.is_alive():
@@ -222,7 +234,7 @@ def _run_pool(fn: Callable[[Any], Any], tasks: Iterable[tuple[int, Any]], worker
                 suspects.append(task)
             _stop_pool(ex)
             ex = _new_pool(workers)
-        _stop_pool(ex)
+        _stop_pool(ex, now=False)
         # the suspects, one at a time: a death now is the task's own
         ex = _new_pool(1)
         while suspects:
@@ -235,6 +247,7 @@ def _run_pool(fn: Callable[[Any], Any], tasks: Iterable[tuple[int, Any]], worker
                 suspects.appendleft(task)
                 _stop_pool(ex)
                 ex = _new_pool(1)
+        _stop_pool(ex, now=False)
     finally:
         _stop_pool(ex)
 
