@@ -537,14 +537,19 @@ class Lin(MoveType):
         move: int | None = None,
     ) -> JointPath:
         """IK along the tool line (see :meth:`MoveType.joint_path`)."""
-        from armtraj.path.cartesian import CartesianLine
         from armtraj.path.ik_path import joint_path_from_cartesian
         from armtraj.robot.ik import ik
 
         q0 = _start(robot, q_start)
         ik(robot, self.pose, q0)  # an unreachable end is named as such, before the path
-        cpath = CartesianLine(np.asarray(robot.fk(q0)), self.pose)
+        cpath = self.cartesian_path(np.asarray(robot.fk(q0)))
         return joint_path_from_cartesian(robot, cpath, q0, g_p=g_p, g_r=g_r, move=move)
+
+    def cartesian_path(self, T_start: ArrayLike) -> Any:
+        """The tool line from ``T_start`` (``(4, 4)``), before any IK."""
+        from armtraj.path.cartesian import CartesianLine
+
+        return CartesianLine(T_start, self.pose)
 
 
 @dataclass(frozen=True)
@@ -594,7 +599,6 @@ class Circ(MoveType):
         move: int | None = None,
     ) -> JointPath:
         """IK along the tool arc (see :meth:`MoveType.joint_path`)."""
-        from armtraj.path.cartesian import CartesianArc
         from armtraj.path.ik_path import joint_path_from_cartesian
         from armtraj.robot.ik import ik
 
@@ -610,12 +614,18 @@ class Circ(MoveType):
                 raise UnreachableError(f"via point: {exc.message}", **exc.details) from None
             except ArmtrajError:
                 pass
-            cpath: Any = CartesianArc.through(T0, self.via, self.pose,
-                                              full_circle=self.full_circle)
-        else:
-            cpath = CartesianArc.about_centre(T0, _vector(self.centre, "centre"),
-                                              _vector(self.normal, "normal"), self.angle)
+        cpath = self.cartesian_path(T0)
         return joint_path_from_cartesian(robot, cpath, q0, g_p=g_p, g_r=g_r, move=move)
+
+    def cartesian_path(self, T_start: ArrayLike) -> Any:
+        """The tool arc from ``T_start`` (``(4, 4)``), before any IK."""
+        from armtraj.path.cartesian import CartesianArc
+
+        T0 = np.asarray(T_start, dtype=float)
+        if self.via is not None and self.pose is not None:
+            return CartesianArc.through(T0, self.via, self.pose, full_circle=self.full_circle)
+        return CartesianArc.about_centre(T0, _vector(self.centre, "centre"),
+                                         _vector(self.normal, "normal"), self.angle)
 
 
 @dataclass(frozen=True)

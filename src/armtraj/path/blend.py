@@ -220,16 +220,17 @@ class CartesianZone:
         lo, hi = np.zeros_like(sig), np.ones_like(sig)
         k = ell - r
         for _ in range(60):
-            w, w1, _w2, _w3 = smoothstep7(sig)
+            s = np.clip(sig, 0.0, 1.0)
+            m = 1.0 - s
+            w = s ** 4 * (35.0 - 84.0 * s + 70.0 * s * s - 20.0 * s ** 3)
             f = r * sig + k * w - ua
             lo = np.where(f < 0, sig, lo)
             hi = np.where(f >= 0, sig, hi)
-            step = f / (r + k * w1)
-            new = sig - step
+            new = sig - f / (r + k * 140.0 * s ** 3 * m ** 3)
             new = np.where((new <= lo) | (new >= hi), 0.5 * (lo + hi), new)
-            done = np.max(np.abs(new - sig)) < 1e-15
+            done = not sig.size or np.max(np.abs(new - sig)) < 1e-14
             sig = new
-            if done:
+            if done:  # quadratic convergence: the last step was below 1e-14, this one ~1e-28
                 break
         _w, w1, w2, w3 = smoothstep7(sig)
         d1 = r + k * w1

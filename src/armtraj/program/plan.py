@@ -374,50 +374,87 @@ class _Piece:
     first_length: float
 
 
-def _pieces(program: Program, moves: list[Move], paths: list[JointPath],
-            uses: list[ZoneUse]) -> list[_Piece]:
-    """The pieces of a chain whose corners are ``uses``: Cartesian runs joined in one IK path."""
+def _cartesian_piece(program: Program, moves: list[Move], run: list[Any],
+                     radii: list[float], q: FloatArray) -> _Piece:
+    """One IK path along a run of Cartesian moves joined by zones (errors name the move)."""
     from armtraj.path.blend import BlendedCartesianPath
     from armtraj.path.ik_path import joint_path_from_cartesian
 
+    first = moves[0]
+    try:
+        chain = BlendedCartesianPath(run, radii)
+        jp = joint_path_from_cartesian(program.robot, chain, q, g_p=program.g_p,
+                                       move=first.number)
+    except ArmtrajError as exc:
+        s_fail = exc.details.get("s")
+        at = first
+        if isinstance(s_fail, float) and "chain" in locals():
+            at = moves[int(np.clip(np.searchsorted(chain.breaks[1::2], s_fail), 0,
+                                   len(moves) - 1))]
+        raise _reraise(exc, at) from None
+    n = len(moves) - 1
+    ends = [float(chain.breaks[2 * i + 1] + 0.5 * chain.zones[i].length) for i in range(n)]
+    return _Piece(list(moves), jp, ends + [jp.s_end], [], run[-1].s_end, run[0].s_end)
+
+
+def _chain_pieces(program: Program, moves: list[Move], q: FloatArray
+                  ) -> tuple[list[_Piece], list[ZoneUse | None]]:
+    """The pieces of a chain and the outcome of each Cartesian corner.
+
+    Pieces are Cartesian runs joined in one IK path, and joint moves; a corner's outcome is
+    ``None`` where it is a joint corner, still to be fitted.
+    """
     robot = program.robot
-    out: list[_Piece] = []
+    uses: list[ZoneUse | None] = [None] * (len(moves) - 1)
+    pieces: list[_Piece] = []
     k = 0
     while k < len(moves):
-        j = k
-        while j < len(uses) and uses[j].kind == "cartesian":
-            j += 1
-        if j == k:
-            p = paths[k]
-            out.append(_Piece([moves[k]], p, [p.s_end], [], p.s_end, p.s_end))
+        m = moves[k]
+        if isinstance(m, LinMove | CircMove):
+            T0 = np.asarray(robot.fk(q))
+            run = [_cartesian_of(m, T0)]
+            j = k
+            while j + 1 < len(moves) and isinstance(moves[j + 1], LinMove | CircMove):
+                nxt = moves[j + 1]
+                B = _cartesian_of(nxt, run[-1].T_end)
+                zone = moves[j].zone
+                assert zone is not None
+                use = fit_cartesian_corner(moves[j], zone, run[-1], B, 0.0)
+                uses[j] = use
+                if use.kind == "stop":
+                    break
+                run.append(B)
+                j += 1
+            if j == k:
+                p = _move_path(robot, m, q, program.g_p)
+                pc = _Piece([m], p, [p.s_end], [], p.s_end, p.s_end)
+            else:
+                radii = [float(uses[i].radius) for i in range(k, j)]  # type: ignore[union-attr]
+                pc = _cartesian_piece(program, moves[k:j + 1], run, radii, q)
+                chain = pc.path.cartesian
+                pc.zones = [(uses[k + i], float(chain.breaks[2 * i + 1]),  # type: ignore[misc]
+                             float(chain.breaks[2 * i + 2])) for i in range(j - k)]
+            k = j + 1
+        else:
+            p = _move_path(robot, m, q, program.g_p)
+            pc = _Piece([m], p, [p.s_end], [], p.s_end, p.s_end)
             k += 1
-            continue
-        run = [paths[i].cartesian for i in range(k, j + 1)]  # type: ignore[attr-defined]
-        radii = [uses[i].radius for i in range(k, j)]
-        chain = BlendedCartesianPath(run, radii)
-        first = moves[k]
-        try:
-            jp = joint_path_from_cartesian(robot, chain, paths[k].evaluate(0.0).q[0],
-                                           g_p=program.g_p, move=first.number)
-        except ArmtrajError as exc:
-            s_fail = exc.details.get("s")
-            at = first
-            if isinstance(s_fail, float):
-                idx = int(np.clip(np.searchsorted(chain.breaks[1::2], s_fail), 0, j - k))
-                at = moves[k + idx]
-            raise _reraise(exc, at) from None
-        ends = [float(chain.breaks[2 * i + 1] + 0.5 * chain.zones[i].length)
-                for i in range(j - k)] + [jp.s_end]
-        zr = [(uses[k + i], float(chain.breaks[2 * i + 1]), float(chain.breaks[2 * i + 2]))
-              for i in range(j - k)]
-        out.append(_Piece(moves[k:j + 1], jp, ends, zr, run[-1].s_end, run[0].s_end))
-        k = j + 1
-    return out
+        pieces.append(pc)
+        q = np.asarray(pc.path.evaluate(pc.path.s_end).q[0], dtype=float)
+    return pieces, uses
+
+
+def _cartesian_of(move: Move, T0: FloatArray) -> Any:
+    """The Cartesian path of a LIN or CIRC move from the pose ``T0`` (errors name the move)."""
+    try:
+        return move_type(move, T0).cartesian_path(T0)  # type: ignore[attr-defined]
+    except ArmtrajError as exc:
+        raise _reraise(exc, move) from None
 
 
 def _plan_chain(program: Program, moves: list[Move], q: FloatArray, t_start: float
                 ) -> tuple[list[PlannedMove], list[ZoneUse], FloatArray]:
-    """Plan moves joined by zones: per-move paths, fitted corners, chain paths, one timing each.
+    """Plan moves joined by zones: fitted corners, chain paths, one timing per chain.
 
     Returns the planned moves (each its chain's share), the zones' outcomes and the end
     configuration.
@@ -430,38 +467,23 @@ def _plan_chain(program: Program, moves: list[Move], q: FloatArray, t_start: flo
 
     robot = program.robot
     t0 = time.perf_counter()
-    paths: list[JointPath] = []
-    for m in moves:
-        paths.append(_move_path(robot, m, q, program.g_p))
-        q = np.asarray(paths[-1].evaluate(paths[-1].s_end).q[0], dtype=float)
-    # Cartesian corners first (they decide the runs), joint corners on the final pieces
-    uses: list[ZoneUse] = []
-    r_before = 0.0
-    for k in range(len(moves) - 1):
-        zone = moves[k].zone
-        assert zone is not None
-        ca = getattr(paths[k], "cartesian", None)
-        cb = getattr(paths[k + 1], "cartesian", None)
-        if ca is not None and cb is not None:
-            use = fit_cartesian_corner(moves[k], zone, ca, cb, r_before)
-        else:
-            use = ZoneUse(moves[k].index, zone, "joint", 0.0)
-        uses.append(use)
-        r_before = use.radius if use.kind == "cartesian" else 0.0
-    pieces = _pieces(program, moves, paths, uses)
+    pieces, fitted = _chain_pieces(program, moves, q)
+    q = np.asarray(pieces[-1].path.evaluate(pieces[-1].path.s_end).q[0], dtype=float)
     # joint corners between pieces
     joins: list[ZoneUse] = []
     for a, b in zip(pieces[:-1], pieces[1:], strict=True):
         m = a.moves[-1]
         k = moves.index(m)
-        if uses[k].kind == "stop":
-            joins.append(uses[k])
+        done = fitted[k]
+        if done is not None:
+            joins.append(done)  # a Cartesian corner that became a stop
             continue
         assert m.zone is not None
-        use = fit_joint_corner(robot, m, m.zone, a.path, b.path, 0.5 * a.last_length,
-                               0.5 * b.first_length)
-        uses[k] = use
-        joins.append(use)
+        done = fit_joint_corner(robot, m, m.zone, a.path, b.path, 0.5 * a.last_length,
+                                0.5 * b.first_length)
+        fitted[k] = done
+        joins.append(done)
+    uses = [u for u in fitted if u is not None]
     # groups of pieces between stops: each one path, one timing
     planned: list[PlannedMove] = []
     timed: dict[int, ZoneUse] = {}
@@ -522,8 +544,7 @@ def _plan_chain(program: Program, moves: list[Move], q: FloatArray, t_start: flo
                                        chain=chain if len(gmoves) > 1 else None))
         t += scaling.duration
         g0 = g1 + 1
-    out_uses = [timed.get(u.move, u) for u in uses]
-    return planned, out_uses, q
+    return planned, [timed.get(u.move, u) for u in uses], q
 
 
 def plan_program(program: Program, *, progress: Progress | None = None,
