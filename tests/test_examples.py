@@ -44,11 +44,19 @@ def test_examples_cover_every_move_kind_and_form():
 def test_example_plans_and_passes_the_dense_check(path, capsys):
     assert main(["check", str(path)]) == 0, capsys.readouterr().err
     plan = plan_program(read_program(path))
-    for pm, rep in zip(plan.moves, plan.check(), strict=True):
+    for k, (pm, rep) in enumerate(zip(plan.moves, plan.check(), strict=True)):
         assert rep.ok, f"{pm.move.label}\n{rep.summary()}"
-        # Boundary states: each move starts and ends at rest.
+        # Boundary states: a move starts at rest unless a zone joins it to the one before,
+        # and ends at rest unless it has a zone (fine, a stop); joined moves join smoothly.
         a = pm.trajectory.sample(np.array([0.0, pm.duration]))
-        np.testing.assert_allclose(a.qd, 0.0, atol=1e-9)
+        joined = (k > 0 and plan.moves[k - 1].move.zone is not None, pm.move.zone is not None)
+        for end in (0, 1):
+            if not joined[end]:
+                np.testing.assert_allclose(a.qd[end], 0.0, atol=1e-9)
+        if joined[0]:
+            b = plan.moves[k - 1].trajectory.sample(plan.moves[k - 1].duration)
+            np.testing.assert_allclose(a.qd[0], b.qd[0], atol=1e-7)
+            np.testing.assert_allclose(a.qdd[0], b.qdd[0], rtol=1e-6, atol=1e-6)
     # The motion starts at the programmed configuration.
     np.testing.assert_allclose(plan.trajectory.sample(0.0).q[0], plan.program.q_start, atol=1e-12)
 
