@@ -430,10 +430,9 @@ def joint_path_from_cartesian(
     s_k = np.linspace(0.0, L, n0)
     breaks = getattr(cpath, "breaks", None)  # a chain's zone ends: knots from the start
     if breaks is not None:
-        b = np.asarray(breaks, dtype=float)
-        b = b[(b > 0.0) & (b < L)]
-        near = np.min(np.abs(b[:, None] - s_k[None, :]), axis=1) if b.size else b
-        s_k = np.sort(np.concatenate([s_k, b[near > 4.0 * KNOT_MIN_SPACING]]))
+        for b in np.unique(np.asarray(breaks, dtype=float)):  # a part may have no length
+            if 0.0 < b < L and np.min(np.abs(s_k - b)) > 4.0 * KNOT_MIN_SPACING:
+                s_k = np.sort(np.append(s_k, b))
     lo, hi = np.asarray(robot.q_lower), np.asarray(robot.q_upper)
     for _ in range(_MAX_ROUNDS):
         cs = cpath.evaluate(s_k)

@@ -383,8 +383,7 @@ def _cartesian_piece(program: Program, moves: list[Move], run: list[Any],
     first = moves[0]
     try:
         chain = BlendedCartesianPath(run, radii)
-        jp = joint_path_from_cartesian(program.robot, chain, q, g_p=program.g_p,
-                                       move=first.number)
+        jp = joint_path_from_cartesian(program.robot, chain, q, g_p=program.g_p)
     except ArmtrajError as exc:
         s_fail = exc.details.get("s")
         at = first

@@ -1,0 +1,333 @@
+"""Approximation zones: the corner curves, chains planned as one path, their reports, bad input.
+
+Geometry is tested against finite differences and the programmed segments; planned chains
+against the dense check, independent bounds (the tool's distance to the programmed corner and
+segments, from forward kinematics of the sampled joints) and their boundary states.
+"""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from armtraj.cli import main
+from armtraj.errors import ProgramError
+from armtraj.path.blend import (
+    BlendedCartesianPath,
+    BlendedJointPath,
+    CartesianZone,
+    smoothstep7,
+)
+from armtraj.path.cartesian import CartesianArc, CartesianLine
+from armtraj.path.joint import JointLine, JointSpline, SplineEnd
+from armtraj.program import parse_program, plan_program, read_program
+from armtraj.spatial import rpy_to_matrix
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def pose(xyz, rpy):
+    T = np.eye(4)
+    T[:3, :3] = rpy_to_matrix(np.asarray(rpy, dtype=float))
+    T[:3, 3] = xyz
+    return T
+
+
+@pytest.fixture(scope="module")
+def chain():
+    """LIN -> CIRC -> LIN with rotation on every part, zones of 50 and 80 mm."""
+    A = CartesianLine(pose([0.4, 0.0, 0.3], [0, 0, 0]), pose([0.6, 0.1, 0.3], [0.3, 0.2, 0.1]))
+    B = CartesianArc.through(A.T_end, [0.7, 0.25, 0.4], pose([0.6, 0.4, 0.5], [0.5, -0.2, 0.4]))
+    C = CartesianLine(B.T_end, pose([0.3, 0.5, 0.5], [0.1, 0.1, 0.1]))
+    return BlendedCartesianPath([A, B, C], [0.05, 0.08])
+
+
+def test_smoothstep7_values_and_derivatives():
+    s = np.linspace(0.0, 1.0, 401)
+    w = smoothstep7(s)
+    assert w[0][0] == 0.0 and w[0][-1] == 1.0
+    for k in (1, 2, 3):  # derivatives vanish at both ends
+        assert abs(w[k][0]) < 1e-12 and abs(w[k][-1]) < 1e-12
+    h = 1e-6
+    si = s[1:-1]
+    for k in (0, 1, 2):
+        fd = (smoothstep7(si + h)[k] - smoothstep7(si - h)[k]) / (2 * h)
+        np.testing.assert_allclose(fd, smoothstep7(si)[k + 1], atol=1e-6)
+
+
+def test_chain_derivatives_against_finite_differences(chain):
+    """Every analytic derivative against central differences, converging as h²."""
+    s = np.linspace(1e-4, chain.s_end - 1e-4, 1501)
+    an = chain.evaluate(s)
+
+    def fd(field, h):
+        return (getattr(chain.evaluate(s + h), field) - getattr(chain.evaluate(s - h), field)) \
+            / (2 * h)
+
+    p = lambda x: chain.evaluate(x).T_world_tool[:, :3, 3]  # noqa: E731
+    np.testing.assert_allclose((p(s + 1e-6) - p(s - 1e-6)) / 2e-6, an.dp, atol=1e-8)
+    R = an.T_world_tool[:, :3, :3]
+    Rd = (chain.evaluate(s + 1e-6).T_world_tool[:, :3, :3]
+          - chain.evaluate(s - 1e-6).T_world_tool[:, :3, :3]) / 2e-6
+    W = Rd @ np.swapaxes(R, 1, 2)  # [ω]x = R' Rᵀ: the spatial rate
+    np.testing.assert_allclose(np.stack([W[:, 2, 1], W[:, 0, 2], W[:, 1, 0]], 1), an.omega,
+                               atol=1e-7)
+    for field, deriv in (("dp", "ddp"), ("ddp", "dddp"), ("omega", "domega"),
+                         ("domega", "ddomega")):
+        scale = np.abs(getattr(an, deriv)).max()
+        e5 = np.abs(fd(field, 1e-5) - getattr(an, deriv)).max() / scale
+        e6 = np.abs(fd(field, 1e-6) - getattr(an, deriv)).max() / scale
+        assert e6 < 1e-6, (field, e6)
+        assert e6 < 0.05 * e5 or e6 < 1e-9, (field, e5, e6)  # second order in h
+
+
+def test_chain_is_c3_at_the_zone_ends_and_exact_outside(chain):
+    for b in chain.breaks[1:-1]:
+        lo, hi = chain.evaluate(np.array([b - 1e-12])), chain.evaluate(np.array([b + 1e-12]))
+        for f in ("T_world_tool", "dp", "ddp", "omega", "domega"):
+            assert np.abs(getattr(lo, f) - getattr(hi, f)).max() < 1e-9, f
+        for f in ("dddp", "ddomega"):  # continuous too (septic smoothstep), to rounding
+            assert np.abs(getattr(lo, f) - getattr(hi, f)).max() < 1e-5, f
+    # outside the zones the pose is the programmed path's at the same arc length
+    for k, path in enumerate(chain.paths):
+        a, b = chain.breaks[2 * k], chain.breaks[2 * k + 1]
+        s = np.linspace(a, b, 50)
+        np.testing.assert_allclose(chain.evaluate_pose(s),
+                                   path.evaluate_pose(s - chain.offsets[k]), atol=1e-12)
+    # the parameter is the arc length outside the zones, and about it inside
+    speed = np.linalg.norm(chain.evaluate(np.linspace(0, chain.s_end, 4001)).dp, axis=1)
+    assert 0.95 < speed.min() and speed.max() < 1.05
+
+
+def test_zone_stays_within_its_radius_and_is_smooth_on_so3(chain):
+    for z in chain.zones:
+        cs = z.evaluate(np.linspace(0.0, z.length, 801))
+        corner = z.A.T_end[:3, 3]
+        d = np.linalg.norm(cs.T_world_tool[:, :3, 3] - corner, axis=1)
+        assert d.max() <= z.r * (1 + 1e-12)
+        # it leaves A and joins B at arc length r from the corner (a chord of r on a line)
+        np.testing.assert_allclose(cs.T_world_tool[0], z.A.evaluate_pose(z.A.s_end - z.r)[0],
+                                   atol=1e-12)
+        np.testing.assert_allclose(cs.T_world_tool[-1], z.B.evaluate_pose(z.r)[0], atol=1e-12)
+        # no flip: the orientation stays within the larger side's turn of the corner's
+        from armtraj.path.cartesian import rotation_angle
+        turn = max(z.A.angle / z.A.s_end, z.B.angle / z.B.s_end) * z.r
+        assert rotation_angle(cs.T_world_tool, z.A.T_end).max() <= turn + 1e-9
+
+
+def test_reversal_is_refused_by_the_zone():
+    A = CartesianLine(pose([0.4, 0, 0.3], [0, 0, 0]), pose([0.6, 0, 0.3], [0, 0, 0]))
+    B = CartesianLine(A.T_end, pose([0.4, 0, 0.3], [0, 0, 0]))
+    with pytest.raises(Exception, match="turns back"):
+        CartesianZone.between(A, B, 0.05)
+
+
+def test_joint_chain_derivatives_and_continuity():
+    a = JointLine(np.zeros(6), np.array([1, 0.5, 0, 0, 0.2, 0.0]))
+    b = JointLine(a.q1, a.q1 + np.array([0, 0.5, 1, 0, 0, 0.3]))
+    c = JointSpline(np.array([0, 0.5, 1.0]),
+                    np.vstack([b.q1, b.q1 + 0.3, b.q1 + np.array([0.1, 0.4, 0.2, 0.1, 0, 0])]),
+                    end=SplineEnd.CLAMPED)
+    p = BlendedJointPath([a, b, c], [(0.2, 0.1), (0.3, 0.2)])
+    s = np.linspace(1e-4, p.s_end - 1e-4, 1201)
+    h = 1e-6
+    for f, g, tol in (("q", "dq", 1e-8), ("dq", "ddq", 1e-7), ("ddq", "dddq", 1e-4)):
+        fd = (getattr(p.evaluate(s + h), f) - getattr(p.evaluate(s - h), f)) / (2 * h)
+        an = getattr(p.evaluate(s), g)
+        near_knot = np.abs(s[:, None] - p.breaks[None, [-2]] - 0.5 * 0.5 / p.scales[2]).min(1)
+        keep = near_knot > 1e-5 if g == "dddq" else slice(None)  # the spline's q''' jumps
+        np.testing.assert_allclose(fd[keep], an[keep], atol=tol)
+    for b_ in p.breaks[1:-1]:
+        lo, hi = p.evaluate(b_ - 1e-12), p.evaluate(b_ + 1e-12)
+        for x, y in zip((lo.q, lo.dq, lo.ddq), (hi.q, hi.dq, hi.ddq), strict=True):
+            assert np.abs(x - y).max() < 1e-9
+
+
+# ------------------------------------------------------------------ planned chains
+HEAD = """robot: puma560
+limits: {joint_velocity: 1.5, joint_acceleration: 4.0, tool_speed: 0.6, tool_acceleration: 3.0}
+tolerances: {g_p: 0.001}
+start: {joints_deg: [-6.222049, 24.022898, -191.390102, 0, -12.632796, 173.777951]}
+"""
+
+
+def plan_text(text):
+    head = HEAD if "start:" not in text else "\n".join(
+        x for x in HEAD.splitlines() if not x.startswith("start:")) + "\n"
+    return plan_program(parse_program(head + text, source="zones.yaml"))
+
+
+def _programmed(plan):
+    """The programmed Cartesian segments (geometry only), rebuilt from the program."""
+    from armtraj.program.plan import move_type
+
+    robot = plan.robot
+    T = robot.fk(plan.program.q_start)
+    out = []
+    for m in plan.program.moves:
+        mt = move_type(m, T)
+        path = mt.cartesian_path(T)
+        out.append(path)
+        T = path.T_end
+    return out
+
+
+def _bounds_hold(plan):
+    """Tool within the zone radius (+ g_p) of its corner inside zones, within g_p of the
+    programmed segments outside; the dense check passes; times strictly increase."""
+    g_p = plan.program.g_p
+    segs = _programmed(plan)
+    t = np.linspace(0.0, plan.duration, 6001)
+    p = plan.robot.fk(plan.trajectory.sample(t).q)[:, :3, 3]
+    inside = np.zeros(t.size, dtype=bool)
+    for z in plan.zones:
+        if z.kind == "stop":
+            continue
+        m = (t >= z.t_in) & (t <= z.t_out)
+        inside |= m
+        corner = segs[z.move].T_end[:3, 3]
+        assert np.linalg.norm(p[m] - corner, axis=1).max() <= z.radius + g_p
+    dev = np.min([s.position_deviation(p[~inside]) for s in segs], axis=0)
+    assert dev.max() <= g_p
+    for pm, rep in zip(plan.moves, plan.check(), strict=True):
+        assert rep.ok, f"{pm.move.label}\n{rep.summary()}"
+    sp = plan.trajectory.setpoints(plan.program.period)
+    assert np.all(np.diff(sp.t) > 0)
+
+
+def test_pick_and_place_example_is_shorter_continuous_and_within_its_bounds():
+    path = EXAMPLES / "puma_pick_place.yaml"
+    plan = plan_program(read_program(path))
+    fine = plan_program(parse_program(path.read_text().replace("blend: z100", "blend: fine"),
+                                      source=str(path)))
+    assert not fine.zones
+    assert plan.duration < 0.75 * fine.duration  # issue 12: at least 25 % shorter
+    _bounds_hold(plan)
+    # the chain never stops between its stops, and joins with continuous velocity
+    t = np.linspace(0.0, plan.duration, 4001)
+    smp = plan.trajectory.sample(t)
+    speed = np.linalg.norm(smp.twist[:, :3], axis=1)
+    stops = [0.0, plan.duration] + [pm.t_start + pm.duration for pm in plan.moves
+                                     if pm.move.zone is None]
+    away = np.min(np.abs(t[:, None] - np.array(stops)[None]), axis=1) > 0.05
+    assert speed[away].min() > 1e-3
+    reduced = [z for z in plan.zones if z.reduced]
+    assert reduced and all("half of move" in z.reason for z in reduced)
+
+
+@pytest.mark.parametrize("seed", [3, 11])
+def test_random_blended_programs_keep_their_bounds(seed):
+    """Seeded random LIN/CIRC chains in front of the PUMA, random zones (z-names and radii)."""
+    rng = np.random.default_rng(seed)
+    names = ["z5", "z10", "z20", "z50", "z100", 0.03, 0.007]
+    lines = ["start: {joints_deg: [0, 45, -180, 0, 45, 0]}", "moves:"]  # wrist far from 0
+    p = np.array([0.5963, -0.1501, -0.0144])
+    for k in range(5):
+        q = p + rng.uniform([-0.08, 0.03, -0.06], [0.04, 0.09, 0.06])
+        q = np.clip(q, [0.4, -0.3, -0.15], [0.62, 0.3, 0.1])
+        if k % 2:
+            mid = 0.5 * (p + q) + rng.normal(0, 0.03, 3)
+            lines.append(f"  - circ: {{via: {{xyz: {mid.round(4).tolist()}}}, "
+                         f"to: {{xyz: {q.round(4).tolist()}}}}}")
+        else:
+            lines.append(f"  - lin: {{xyz: {q.round(4).tolist()}}}")
+        if k < 4:
+            lines.append(f"    blend: {names[rng.integers(len(names))]}")
+        p = q
+    plan = plan_text("\n".join(lines) + "\n")
+    assert len(plan.zones) == 4
+    _bounds_hold(plan)
+    for z in plan.zones:
+        if z.kind == "cartesian":
+            assert z.radius <= z.programmed.radius
+            assert z.reduced == (z.radius < z.programmed.radius - 1e-12)
+
+
+def test_degenerate_corners_are_stops_and_reported():
+    plan = plan_text("""moves:
+  - lin: {xyz: [0.45, -0.20, -0.10]}
+    blend: z50
+  - lin: {xyz: [0.45, -0.20, -0.25]}
+    blend: z20
+  - lin: {xyz: [0.45, -0.20, -0.25], rpy_deg: [180, 0, 30]}
+    blend: z10
+  - lin: {xyz: [0.50, -0.10, -0.25]}
+""")
+    kinds = [(z.move, z.kind) for z in plan.zones]
+    assert kinds == [(0, "stop"), (1, "stop"), (2, "stop")]
+    assert "turns back" in plan.zones[0].reason
+    assert "pure reorientation" in plan.zones[1].reason
+    for pm in plan.moves:  # every move is its own stop-to-stop motion
+        a = pm.trajectory.sample(np.array([0.0, pm.duration]))
+        np.testing.assert_allclose(a.qd, 0.0, atol=1e-9)
+
+
+def test_a_zone_the_joints_cannot_take_fast_is_slowed_not_failed():
+    """A sharp corner with a tiny zone under loose tool limits: the joints bind in the zone."""
+    plan = plan_text("""moves:
+  - lin: {xyz: [0.55, -0.20, -0.25]}
+    blend: 0.002
+  - lin: {xyz: [0.45, -0.12, -0.25]}
+""")
+    z = plan.zones[0]
+    assert z.kind == "cartesian" and not z.reduced
+    _bounds_hold(plan)
+    t = np.linspace(z.t_in, z.t_out, 201)
+    v = np.linalg.norm(plan.trajectory.sample(t).twist[:, :3], axis=1)
+    assert 1e-3 < v.min() < 0.6  # slowed in the corner, never stopped
+
+
+def test_joint_space_corners_hold_their_zone_and_the_classic_profile_keeps_moving():
+    plan = plan_text("""profile: trapezoid
+moves:
+  - ptp: {joints_deg: [10, 30, -180, 0, -10, 170]}
+    blend_joint_deg: 5
+  - ptp: {joints_deg: [20, 35, -170, 10, -20, 160]}
+    blend: z50
+  - lin: {xyz: [0.60, 0.02, -0.12]}
+""")
+    assert [z.kind for z in plan.zones] == ["joint", "joint"]
+    j = plan.zones[0]
+    qc = np.radians([10, 30, -180, 0, -10, 170])
+    t = np.linspace(j.t_in, j.t_out, 101)
+    q = plan.trajectory.sample(t).q
+    assert np.abs(q - qc).max() <= math.radians(5) + 1e-9
+    for rep in plan.check():
+        assert rep.ok, rep.summary()
+    smp = plan.trajectory.sample(np.linspace(0.05, plan.duration - 0.05, 500))
+    assert np.linalg.norm(smp.qd, axis=1).min() > 1e-3  # one trapezoid: no stop inside
+
+
+# ------------------------------------------------------------------ bad input
+@pytest.mark.parametrize("body, field, words", [
+    ("  - lin: {xyz: [0.45, -0.2, -0.1]}\n    blend: -0.01\n  - lin: {xyz: [0.5, 0, -0.1]}\n",
+     "move 1: blend", "in [0, 10] (m"),
+    ("  - lin: {xyz: [0.45, -0.2, -0.1]}\n    blend: .nan\n  - lin: {xyz: [0.5, 0, -0.1]}\n",
+     "move 1: blend", "finite"),
+    ("  - lin: {xyz: [0.45, -0.2, -0.1]}\n    blend: z7\n  - lin: {xyz: [0.5, 0, -0.1]}\n",
+     "move 1: blend", "unknown zone"),
+    ("  - lin: {xyz: [0.45, -0.2, -0.1]}\n    blend: zz10\n  - lin: {xyz: [0.5, 0, -0.1]}\n",
+     "move 1: blend", "did you mean 'z10'"),
+    ("  - lin: {xyz: [0.45, -0.2, -0.1]}\n  - lin: {xyz: [0.5, 0, -0.1]}\n    blend: z10\n",
+     "move 2: blend", "last move"),
+    ("  - lin: {xyz: [0.45, -0.2, -0.1]}\n    blend: z10\n"
+     "  - lin: {xyz: [0.5, 0, -0.1]}\n    profile: trapezoid\n",
+     "move 1: blend", "cannot blend into move 2"),
+    ("  - lin: {xyz: [0.45, -0.2, -0.1]}\n    blend: fine\n    blend_angle_deg: 5\n"
+     "  - lin: {xyz: [0.5, 0, -0.1]}\n", "move 1: blend_angle_deg", "fine"),
+    ("  - lin: {xyz: [0.45, -0.2, -0.1]}\n    blend_angle_deg: 0\n"
+     "  - lin: {xyz: [0.5, 0, -0.1]}\n", "move 1: blend_angle_deg", "in (0, 180] (deg)"),
+])
+def test_bad_zones_are_one_clear_line(body, field, words, tmp_path, capsys):
+    f = tmp_path / "bad.yaml"
+    f.write_text(HEAD + "moves:\n" + body)
+    with pytest.raises(ProgramError) as err:
+        read_program(f)
+    msg = str(err.value)
+    assert "bad.yaml line" in msg and field in msg and words in msg, msg
+    out = tmp_path / "out"
+    assert main(["plan", str(f), "-o", str(out)]) == 2
+    e = capsys.readouterr().err.strip().splitlines()
+    assert len(e) == 1 and e[0].startswith("error: ") and field in e[0]
+    assert not out.exists()
