@@ -289,6 +289,13 @@ def cmd_check(args: argparse.Namespace) -> int:
             else "no limits"
         )
         print(f"  {pm.move.label}: {pm.move.profile.value}, {pm.duration:.6g} s, {peak}")
+    for z in plan.zones:
+        d = z.as_dict()
+        used = ("a stop" if z.kind == "stop" else
+                f"{d['used_radius_mm']:.4g} mm ({z.kind}), {z.time_in_zone:.4g} s in it")
+        note = f"; {z.reason}" if z.reason else ""
+        print(f"  zone {d['programmed']} from move {d['move']} into move {d['into_move']}: "
+              f"{used}{note}")
     return 0
 
 

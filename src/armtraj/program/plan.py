@@ -51,7 +51,7 @@ from armtraj.program.model import (
     PtpMove,
     SplineMove,
 )
-from armtraj.program.zones import ZoneUse, fit_cartesian_corner, fit_joint_corner
+from armtraj.program.zones import ZoneUse, fit_cartesian_corner, fit_joint_corner, zone_speeds
 from armtraj.robot.model import Robot
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -418,7 +418,7 @@ def _chain_pieces(program: Program, moves: list[Move], q: FloatArray
                 B = _cartesian_of(nxt, run[-1].T_end)
                 zone = moves[j].zone
                 assert zone is not None
-                use = fit_cartesian_corner(moves[j], zone, run[-1], B, 0.0)
+                use = fit_cartesian_corner(moves[j], zone, run[-1], B)
                 uses[j] = use
                 if use.kind == "stop":
                     break
@@ -527,8 +527,10 @@ def _plan_chain(program: Program, moves: list[Move], q: FloatArray, t_start: flo
         if zone_u:
             tz = times_at(scaling, np.array([[u0, u1] for _u, u0, u1 in zone_u]).ravel())
             for n, (use, u0, u1) in enumerate(zone_u):
+                v, cap = zone_speeds(robot, path, scaling, limits, u0, u1, tz[2 * n],
+                                     tz[2 * n + 1])
                 timed[use.move] = replace(use.timed(t + tz[2 * n], t + tz[2 * n + 1]),
-                                          u_range=(u0, u1))
+                                          u_range=(u0, u1), corner_speed=v, speed_limit=cap)
         dt_each = (time.perf_counter() - t0) / len(moves)
         for i, m in enumerate(gmoves):
             if len(gmoves) == 1:

@@ -43,7 +43,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from armtraj.program.model import Move, Zone
     from armtraj.robot.model import Robot
 
-__all__ = ["ZoneUse", "fit_cartesian_corner", "fit_joint_corner"]
+__all__ = ["ZoneUse", "fit_cartesian_corner", "fit_joint_corner", "zone_speeds"]
 
 #: Largest orientation change per side inside a Cartesian zone, rad: the quaternions of both
 #: sides stay in one hemisphere of the corner's, so the blend never flips.
@@ -69,6 +69,14 @@ class ZoneUse:
         t_in: When the tool enters the zone, s from the start of the plan (NaN for a stop).
         t_out: When it leaves it.
         u_range: The zone's stretch of its chain's parameter.
+        point: ``(3,)`` the programmed corner point (the tool's position at the move's
+            programmed end), m.
+        corner_speed: The tool's smallest speed in the zone, m/s (NaN for a stop, or before
+            timing).
+        speed_limit: The speed the velocity limits alone would allow at that point of the
+            zone (joint velocities, tool speed and angular speed: the path's own maximum
+            feasible speed there), m/s; the time law is slower only where an acceleration,
+            torque or jerk limit asks for it.
     """
 
     move: int
@@ -80,6 +88,9 @@ class ZoneUse:
     t_in: float = math.nan
     t_out: float = math.nan
     u_range: tuple[float, float] = field(default=(math.nan, math.nan))
+    point: tuple[float, float, float] = (math.nan, math.nan, math.nan)
+    corner_speed: float = math.nan
+    speed_limit: float = math.nan
 
     @property
     def reduced(self) -> bool:
@@ -110,6 +121,9 @@ class ZoneUse:
             "reduced": self.reduced,
             "reason": self.reason,
             "time_in_zone_s": self.time_in_zone,
+            "corner_speed_m_s": None if math.isnan(self.corner_speed) else self.corner_speed,
+            "speed_limit_m_s": None if math.isnan(self.speed_limit) else self.speed_limit,
+            "point_m": list(self.point),
         }
 
 
@@ -117,8 +131,7 @@ def _mm(x: float) -> str:
     return f"{1e3 * x:.4g} mm"
 
 
-def fit_cartesian_corner(move: Move, zone: Zone, A: Any, B: Any,
-                         r_before: float) -> ZoneUse:
+def fit_cartesian_corner(move: Move, zone: Zone, A: Any, B: Any) -> ZoneUse:
     """The radius of a Cartesian corner (see the module docstring), or a stop.
 
     Args:
@@ -126,15 +139,20 @@ def fit_cartesian_corner(move: Move, zone: Zone, A: Any, B: Any,
         zone: Its programmed zone.
         A: The move's :class:`~armtraj.path.cartesian.CartesianPath`.
         B: The next move's.
-        r_before: The radius used at A's start (0 if none): the two zones of A must not
-            overlap, which the half rule guarantees.
 
     Returns:
-        The :class:`ZoneUse` (kind ``"cartesian"`` or ``"stop"``).
+        The :class:`ZoneUse` (kind ``"cartesian"`` or ``"stop"``). The half rule keeps the
+        two zones of one move apart.
     """
+    nxt = move.number + 1
+    point = tuple(float(x) for x in A.T_end[:3, 3])
+    use = _fit_cartesian(move, zone, A, B, nxt)
+    return replace(use, point=point)  # type: ignore[arg-type]
+
+
+def _fit_cartesian(move: Move, zone: Zone, A: Any, B: Any, nxt: int) -> ZoneUse:
     from armtraj.path.blend import CartesianZone
 
-    nxt = move.number + 1
     if A.is_reorientation or B.is_reorientation:
         which = move.number if A.is_reorientation else nxt
         return ZoneUse(move.index, zone, "stop", 0.0,
@@ -169,7 +187,6 @@ def fit_cartesian_corner(move: Move, zone: Zone, A: Any, B: Any,
             return ZoneUse(move.index, zone, "stop", 0.0,
                            f"stop: the path turns back at the end of move {move.number}")
         raise
-    del r_before  # the half rule keeps the zones of one move apart
     return ZoneUse(move.index, zone, "cartesian", float(r), reason, (float(r), float(r)))
 
 
@@ -236,19 +253,26 @@ def fit_joint_corner(robot: Robot, move: Move, zone: Zone, A: JointPath, B: Join
         The :class:`ZoneUse` (kind ``"joint"`` or ``"stop"``); ``radius`` is the blended
         tool's largest distance from the corner point.
     """
+    q_c = A.evaluate(A.s_end).q[0]
+    p_c = _tool(robot, q_c)[:3, 3]
+    use = _fit_joint(robot, move, zone, A, B, cap_a, cap_b, p_c)
+    return replace(use, point=tuple(float(x) for x in p_c))  # type: ignore[arg-type]
+
+
+def _fit_joint(robot: Robot, move: Move, zone: Zone, A: JointPath, B: JointPath,
+               cap_a: float, cap_b: float, p_c: FloatArray) -> ZoneUse:
     nxt = move.number + 1
     da, why_a = _window(robot, A, zone, True, cap_a)
     db, why_b = _window(robot, B, zone, False, cap_b)
     reasons = []
-    if why_a == "cap" and zone.radius is not None:
-        reasons.append(f"half of move {move.number}")
-    if why_b == "cap" and zone.radius is not None:
-        reasons.append(f"half of move {nxt}")
+    for why, path, s, num in ((why_a, A, A.s_end - da, move.number), (why_b, B, db, nxt)):
+        if why == "cap" and zone.radius is not None:
+            far = float(np.linalg.norm(_tool(robot, path.evaluate(s).q[0])[:3, 3] - p_c))
+            reasons.append(f"on move {num}'s side to half of the move ({_mm(far)} from the "
+                           "point)")
     if da <= 0.0 or db <= 0.0:
         return ZoneUse(move.index, zone, "stop", 0.0,
                        "stop: the zone is empty on one side of the corner")
-    q_c = A.evaluate(A.s_end).q[0]
-    p_c = _tool(robot, q_c)[:3, 3]
     sig = np.linspace(0.0, 1.0, 65)
     w = smoothstep7(sig)[0][:, None]
     dist = 0.0
@@ -264,7 +288,47 @@ def fit_joint_corner(robot: Robot, move: Move, zone: Zone, A: JointPath, B: Join
     else:
         return ZoneUse(move.index, zone, "stop", 0.0,
                        f"stop: the joint-space blend leaves the {_mm(zone.radius or 0.0)} zone")
-    reason = ""
-    if reasons:
-        reason = f"reduced to {_mm(dist)}: " + ", ".join(reasons)
+    reason = "reduced " + ", ".join(reasons) if reasons else ""
     return ZoneUse(move.index, zone, "joint", dist, reason, (float(da), float(db)))
+
+
+def zone_speeds(robot: Robot, path: JointPath, scaling: Any, limits: Any, u0: float, u1: float,
+                t0: float, t1: float) -> tuple[float, float]:
+    """The tool's smallest speed in a zone and the velocity limits' speed at that point.
+
+    Args:
+        robot: The robot.
+        path: The chain's joint path.
+        scaling: Its time scaling.
+        limits: The limits it was timed under.
+        u0: The zone's start on the chain's parameter; ``u1`` its end.
+        u1: See ``u0``.
+        t0: When the chain's motion enters the zone (its own time, s); ``t1`` leaves it.
+        t1: See ``t0``.
+
+    Returns:
+        ``(corner speed, speed limit)``, m/s, at the time of the smallest tool speed in the
+        zone (129 samples): the speed limit is ``|p'| min(v_j / |q'_j|, V / |p'|, W / |ω'|)``
+        there.
+    """
+    from armtraj.robot.kinematics import tool_velocity_acceleration
+
+    t = np.linspace(t0, t1, 129)
+    sc = scaling.evaluate(t)
+    s = np.clip(sc.s, 0.0, path.s_end)
+    ps = path.evaluate(s)
+    d1, _ = tool_velocity_acceleration(robot, ps.q, ps.dq, ps.ddq)
+    v = np.linalg.norm(d1[:, :3], axis=1) * sc.sd
+    i = int(np.argmin(v))
+    del u0, u1
+    lin, ang = float(np.linalg.norm(d1[i, :3])), float(np.linalg.norm(d1[i, 3:]))
+    dq = np.abs(ps.dq[i])
+    caps = [math.inf]
+    hi = np.minimum(np.asarray(limits.joint_velocity), -np.asarray(limits.joint_velocity_min))
+    with np.errstate(divide="ignore"):
+        caps.extend((hi / dq)[dq > 0].tolist())
+    if lin > 0:
+        caps.append(float(limits.tool_speed) / lin)
+    if ang > 0:
+        caps.append(float(limits.tool_angular_speed) / ang)
+    return float(v[i]), lin * min(caps)

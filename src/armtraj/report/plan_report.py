@@ -38,6 +38,7 @@ from armtraj.report.plots import (
     plot_move_details,
     plot_tool_path_3d,
     plot_tool_speed,
+    plot_zones,
     save_png,
 )
 from armtraj.robot.model import Robot
@@ -135,10 +136,16 @@ def active_constraints(
         moves: 0-based indices of the moves to take (default all).
     """
     out = []
+    seen: set[int] = set()
     for i, pm in enumerate(plan.moves):
         if moves is not None and i not in moves:
             continue
         res = pm.optimal
+        label = pm.move.label
+        if res is None and pm.chain is not None and id(pm.chain) not in seen:
+            seen.add(id(pm.chain))  # a chain's timing, once, on the chain's parameter
+            res = pm.chain.result
+            label = f"moves {pm.chain.moves[0].number}-{pm.chain.moves[-1].number} (one chain)"
         if res is None:
             continue
         out.append(
@@ -146,7 +153,7 @@ def active_constraints(
                 s=np.asarray(res.grid, dtype=float),
                 sd=np.asarray(res.sd, dtype=float),
                 active=tuple(str(a) for a in res.active),
-                label=pm.move.label,
+                label=label,
                 s_unit="m" if pm.cartesian is not None else "",
             )
         )
@@ -232,6 +239,7 @@ def plan_summary(
             if not e.quantity.startswith("path_")
         ],
         "path_deviation": {e.quantity: _entry_dict(e) for e in deviation},
+        "zones": [z.as_dict() for z in plan.zones],
         "check": {
             "ok": all(c.ok for c in checks),
             "dt_s": checks[0].dt if checks else None,
@@ -463,6 +471,19 @@ def _figure_specs(
                 lambda: plot_tool_speed(dense, limits=lim, quantities=rates),
             )
         )
+    if any(z.kind != "stop" for z in plan.zones):
+        moves_v = [(pm.t_start, pm.t_start + pm.duration, float(pm.move.limits.tool_speed))
+                   for pm in plan.moves]
+        specs.append(
+            (
+                "zones.png",
+                "The tool path from above and from the side with its zones (solid circles: the "
+                "radius used; dotted: the programmed one where it was reduced; crosses: corners "
+                "that became stops), and the tool speed along the path with the programmed "
+                "tool speed limits, the zones shaded.",
+                lambda: plot_zones(dense, plan.zones, speed_limits=moves_v),
+            )
+        )
     specs.append(
         (
             "tool_path_3d.png",
@@ -480,7 +501,8 @@ def _figure_specs(
                 lambda: plot_move_details(move_details(plan, checks, worst)),
             )
         )
-    optimal = [i for i in range(n_moves) if plan.moves[i].optimal is not None]
+    optimal = [i for i in range(n_moves) if plan.moves[i].optimal is not None
+               or (plan.moves[i].chain is not None and plan.moves[i].chain.result is not None)]
     if optimal:
         picked = optimal
         if len(optimal) > WORST_MOVES:
@@ -607,9 +629,38 @@ def plan_sections(
                 ],
             )
         )
+    if plan.zones:
+        sections.append(Section("Zones", _zone_blocks(plan)))
     if figures:
         sections.append(Section("Figures", [Image(png, cap) for _, cap, png in figures]))
     return sections
+
+
+def _zone_blocks(plan: Plan) -> list[Any]:
+    """The zones section: what each programmed zone became, and why."""
+    rows, status = [], []
+    for z in plan.zones:
+        d = z.as_dict()
+        rows.append([
+            f"{d['move']} to {d['into_move']}", d["programmed"], z.kind,
+            d["used_radius_mm"], d["time_in_zone_s"] if z.kind != "stop" else "",
+            "" if d["corner_speed_m_s"] is None else d["corner_speed_m_s"],
+            "" if d["speed_limit_m_s"] is None else d["speed_limit_m_s"],
+            z.reason or "as programmed",
+        ])
+        status.append("bad" if z.kind == "stop" else ("warn" if z.reduced else "ok"))
+    return [
+        "Each zone as programmed and as used: the tool leaves the move for the next one within "
+        "the used radius of the corner point (a Cartesian corner: along both paths; a "
+        "joint-space corner: the largest distance of the blended tool from the point). A zone "
+        "larger than half of a neighbouring move is reduced to fit; a corner that cannot blend "
+        "(a reversal, a pure reorientation) is a stop. The corner speed is the tool's smallest "
+        "speed in the zone; the speed limit is what the velocity limits alone allow there "
+        "(the time law is slower only where an acceleration or torque limit asks for it).",
+        Table(header=["moves", "programmed", "kind", "used radius [mm]", "time in zone [s]",
+                      "corner speed [m/s]", "speed limit [m/s]", "note"],
+              rows=rows, status=status),
+    ]
 
 
 def setpoint_chunks(duration: float, period: float, chunk: int = SETPOINT_CHUNK) -> Iterator[Any]:

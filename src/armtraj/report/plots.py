@@ -37,6 +37,7 @@ __all__ = [
     "plot_tool_path_3d",
     "plot_tool_speed",
     "plot_tracking",
+    "plot_zones",
     "plot_compare_joint_quantity",
     "plot_compare_speed",
     "save_png",
@@ -605,4 +606,65 @@ def plot_tracking(series: TrackingSeries, *, title: str = "") -> Figure:
         axes[-1].set_xlabel("time [s]")
         if title:
             fig.suptitle(title)
+    return fig
+
+
+def plot_zones(
+    data: MotionData,
+    zones: Sequence[Any],
+    *,
+    speed_limits: Sequence[tuple[float, float, float]] = (),
+) -> Figure:
+    """The tool path with its zones, from above and from the side, and its speed along it.
+
+    Args:
+        data: The sampled motion.
+        zones: The :class:`~armtraj.program.zones.ZoneUse` of the plan: a circle of the used
+            radius around each corner point (solid), and of the programmed radius where it was
+            reduced (dotted); a cross marks a corner that became a stop.
+        speed_limits: ``(t_start, t_end, limit)`` per move: the programmed tool speed limit,
+            drawn against the distance travelled.
+    """
+    p = data.T_world_tool[:, :3, 3]
+    dist = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+    with style():
+        fig = Figure(figsize=(9.6, 3.4))
+        FigureCanvasAgg(fig)
+        axes = fig.subplots(1, 3, gridspec_kw={"width_ratios": [1, 1, 1.4]})
+        t_all = np.linspace(0.0, 2.0 * math.pi, 97)
+        for ax, (i, j), name in zip(axes[:2], ((0, 1), (0, 2)), ("plan (x-y)", "elevation (x-z)"),
+                                    strict=True):
+            ax.plot(p[:, i], p[:, j], color="C0", linewidth=1.4, label="tool path")
+            for z in zones:
+                c = np.asarray(z.point, dtype=float)
+                if not np.all(np.isfinite(c)):
+                    continue
+                if z.kind == "stop":
+                    ax.plot(c[i], c[j], "x", color="C3", markersize=6)
+                    continue
+                ax.plot(c[i] + z.radius * np.cos(t_all), c[j] + z.radius * np.sin(t_all),
+                        color="C1", linewidth=0.9)
+                r0 = z.programmed.radius
+                if r0 is not None and r0 > z.radius * (1 + 1e-6):
+                    ax.plot(c[i] + r0 * np.cos(t_all), c[j] + r0 * np.sin(t_all), color="C1",
+                            linewidth=0.8, linestyle=":")
+                ax.plot(c[i], c[j], ".", color="C1", markersize=4)
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.set_title(name)
+            ax.set_xlabel("x [m]")
+            ax.set_ylabel("y [m]" if j == 1 else "z [m]")
+        ax = axes[2]
+        ax.plot(dist, data.tool_speed, color="C0", linewidth=1.2, label="tool speed")
+        for t0, t1, lim in speed_limits:
+            if math.isfinite(lim):
+                d0, d1 = np.interp([t0, t1], data.t, dist)
+                ax.plot([d0, d1], [lim, lim], **_LIMIT)
+        for z in zones:
+            if z.kind != "stop" and math.isfinite(z.t_in):
+                d0, d1 = np.interp([z.t_in, z.t_out], data.t, dist)
+                ax.axvspan(d0, d1, color="C1", alpha=0.15, linewidth=0)
+        ax.set_xlabel("distance along the tool path [m]")
+        ax.set_ylabel("tool speed [m/s]")
+        ax.set_title("speed (zones shaded, limits dashed)")
+        fig.tight_layout()
     return fig
