@@ -22,7 +22,9 @@ solver (:func:`armtraj.timing.topp3.solve_time_optimal_jerk`) and re-checked lik
 (the end speeds as given, the path acceleration 0 at both ends).
 
 Run: ``.venv/bin/python benchmarks/stress.py [--tier all|topp|jerk|jerk3] [--count 10000]
-[--jerk-count 3000] [--jerk3-count 300] [--jobs 2] [--seed 0]``.
+[--jerk-count 3000] [--jerk3-count 300] [--jobs 2] [--ray ADDRESS] [--seed 0]``. The problems
+run through the study backends (:mod:`armtraj.study.backend`): the local pool, or Ray (whose
+workers must import ``tests/test_topp_util.py``: ``PYTHONPATH=tests``).
 """
 
 from __future__ import annotations
@@ -32,7 +34,6 @@ import sys
 import time
 import traceback
 from collections import Counter
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +44,7 @@ import armtraj  # noqa: E402
 from armtraj.errors import ArmtrajError, InfeasibleError  # noqa: E402
 from armtraj.limits import Limits  # noqa: E402
 from armtraj.robot.model import Payload  # noqa: E402
+from armtraj.study import Outcome, PoolBackend, RayBackend, run_tasks  # noqa: E402
 from armtraj.timing.topp import solve_time_optimal  # noqa: E402
 from armtraj.tolerances import LIMIT_RTOL  # noqa: E402
 
@@ -215,22 +217,35 @@ def run_jerk3(seed: int) -> tuple[str, str, float, str]:
     return _checked(robot, path, lim, res.scaling, kind, seed, sd0, sd1)
 
 
-def _tier(title: str, fn, seeds: range, jobs: int, kinds: tuple[str, ...]) -> bool:
-    """Run one tier and print its counts; ``True`` when it had no crash and no excess."""
+def _tier(title: str, fn, seeds: range, backend, kinds: tuple[str, ...]) -> bool:
+    """Run one tier and print its counts; ``True`` when it had no crash and no excess.
+
+    The problems run through the study machinery (:func:`armtraj.study.run_tasks`): a problem
+    that kills its worker is retried, then counted as a crash (``lost``), and the tier goes on.
+    """
     t0 = time.perf_counter()
     counts: Counter[str] = Counter()
     by_kind: Counter[tuple[str, str]] = Counter()
     worst = -np.inf
-    notes = []
-    with ProcessPoolExecutor(max_workers=jobs) as ex:
-        for seed, (status, kind, w, note) in zip(seeds, ex.map(fn, seeds, chunksize=16),
-                                                 strict=True):
-            counts[status] += 1
-            by_kind[(kind, status)] += 1
-            if status == "solved":
-                worst = max(worst, w)
-            if status in ("crash", "excess", "typed_error") and len(notes) < 10:
-                notes.append(f"seed {seed} {status}: {note}")
+    notes: list[tuple[int, str]] = []
+
+    def emit(out: Outcome) -> None:
+        nonlocal worst
+        seed = out.index
+        if out.value is not None:
+            status, kind, w, note = out.value
+        else:
+            why = "its worker died on every try" if out.lost else ": ".join(out.raised or ())
+            status, kind, w, note = "crash", "?", 0.0, why
+        counts[status] += 1
+        by_kind[(kind, status)] += 1
+        if status == "solved":
+            worst = max(worst, w)
+        if status in ("crash", "excess", "typed_error"):
+            notes.append((seed, f"seed {seed} {status}: {note}"))
+
+    run_tasks(fn, ((seed, seed) for seed in seeds), backend, emit)
+    notes = sorted(notes)[:10]  # the outcomes arrive in any order: the same notes every run
     el = time.perf_counter() - t0
     print(f"{title}: {len(seeds)} problems (seeds {seeds.start}..), {el:.0f} s")
     for k in ("solved", "infeasible", "typed_error", "path_error", "excess", "crash"):
@@ -241,7 +256,7 @@ def _tier(title: str, fn, seeds: range, jobs: int, kinds: tuple[str, ...]) -> bo
                         ("solved", "infeasible", "typed_error", "path_error", "excess", "crash")
                         if by_kind[(kind, s)])
         print(f"  {kind:6s}: {row}")
-    for n in notes:
+    for _, n in notes:
         print(n)
     return not (counts["crash"] or counts["excess"])
 
@@ -254,20 +269,23 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--jerk3-count", type=int, default=300,
                     help="problems of the third-order tier")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--ray", default=None, metavar="ADDRESS",
+                    help="run on Ray ('auto' or a cluster address) instead of the local pool")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
+    backend = PoolBackend(args.jobs) if args.ray is None else RayBackend(args.ray)
     ok = True
     if args.tier in ("all", "topp"):
         ok &= _tier("time-optimal stress", run_one, range(args.seed, args.seed + args.count),
-                    args.jobs, ("line", "spline", "lin", "arc"))
+                    backend, ("line", "spline", "lin", "arc"))
     if args.tier in ("all", "jerk"):
         kinds = tuple(f"{k}/{p}" for k in ("line", "spline", "lin", "arc")
                       for p in ("scurve", "quintic"))
         ok &= _tier("jerk-limited stress", run_jerk,
-                    range(args.seed, args.seed + args.jerk_count), args.jobs, kinds)
+                    range(args.seed, args.seed + args.jerk_count), backend, kinds)
     if args.tier in ("all", "jerk3"):
         ok &= _tier("third-order stress", run_jerk3,
-                    range(args.seed, args.seed + args.jerk3_count), args.jobs,
+                    range(args.seed, args.seed + args.jerk3_count), backend,
                     ("line", "spline", "lin", "arc"))
     return 0 if ok else 1
 

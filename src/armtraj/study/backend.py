@@ -25,6 +25,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
+import sys
 import traceback
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
@@ -100,8 +101,20 @@ class Outcome:
     attempts: int = 1
 
 
+def _one_thread() -> None:
+    """Run the compiled kernels on one thread in a worker.
+
+    The backend gives the parallelism: two workers of two kernel threads each on two cores run
+    slower than two of one.
+    """
+    numba = sys.modules.get("numba")
+    if numba is not None and numba.get_num_threads() != 1:
+        numba.set_num_threads(1)
+
+
 def _call(fn: Callable[[Any], Any], index: int, payload: Any) -> tuple[int, Any, Any]:
     """Run one task in a worker: ``(index, value, None)`` or ``(index, None, (type, msg))``."""
+    _one_thread()
     try:
         return index, fn(payload), None
     except Exception as exc:  # noqa: BLE001 - a task that raises is an outcome
