@@ -331,3 +331,33 @@ def test_bad_zones_are_one_clear_line(body, field, words, tmp_path, capsys):
     e = capsys.readouterr().err.strip().splitlines()
     assert len(e) == 1 and e[0].startswith("error: ") and field in e[0]
     assert not out.exists()
+
+
+def test_python_sequence_plans_as_the_program_does():
+    import armtraj
+
+    text = """moves:
+  - lin: {xyz: [0.50, -0.05, -0.10], rpy_deg: [180, 0, 0]}
+    blend: z20
+  - circ: {via: {xyz: [0.55, 0.05, -0.05]}, to: {xyz: [0.50, 0.15, -0.10]}}
+    blend: 0.03
+  - ptp: {joints_deg: [-6.222049, 24.022898, -191.390102, 0, -12.632796, 173.777951]}
+"""
+    yaml_plan = plan_text(text)
+    prog = yaml_plan.program
+    T1 = pose([0.50, -0.05, -0.10], np.radians([180, 0, 0]))
+    T2 = T1.copy()
+    T2[:3, 3] = [0.50, 0.15, -0.10]
+    steps = [armtraj.Step(armtraj.Lin(pose=T1), zone="z20"),
+             armtraj.Step(armtraj.Circ(via=[0.55, 0.05, -0.05], pose=T2), zone=0.03),
+             armtraj.Ptp(joints=prog.q_start)]
+    plan = armtraj.plan_moves(prog.robot, prog.q_start, steps, prog.limits, g_p=prog.g_p)
+    assert plan.duration == pytest.approx(yaml_plan.duration, rel=1e-9)
+    assert [z.kind for z in plan.zones] == [z.kind for z in yaml_plan.zones]
+    assert [z.radius for z in plan.zones] == pytest.approx([z.radius for z in yaml_plan.zones])
+    with pytest.raises(armtraj.ArmtrajError, match="last move"):
+        armtraj.plan_moves(prog.robot, prog.q_start, [armtraj.Step(armtraj.Lin(pose=T1),
+                                                                   zone="z5")], prog.limits)
+    with pytest.raises(armtraj.ArmtrajError, match="unknown zone"):
+        armtraj.plan_moves(prog.robot, prog.q_start, [armtraj.Step(armtraj.Lin(pose=T1),
+                                                                   zone="z7"), steps[2]])

@@ -22,6 +22,8 @@ and the compiled kernels are imported only when something needs them.
   :class:`Spline` with :func:`plan_move`, the :class:`Profile`; :func:`retime` for planner
   waypoints;
 - programs: :func:`read_program`, :func:`parse_program`, :func:`plan_program` (:class:`Plan`);
+  sequences of moves with approximation zones: :func:`plan_moves` of :class:`Step` (with a
+  :class:`Zone`), planned as the programs' moves are;
 - errors: :class:`ArmtrajError` and its subclasses.
 """
 
@@ -56,7 +58,15 @@ if TYPE_CHECKING:  # pragma: no cover
         SplineEnd,
         joint_path_from_cartesian,
     )
-    from armtraj.program import Plan, parse_program, plan_program, read_program
+    from armtraj.program import (
+        Plan,
+        Step,
+        Zone,
+        parse_program,
+        plan_moves,
+        plan_program,
+        read_program,
+    )
     from armtraj.retiming import retime
     from armtraj.robot import Robot, list_robots, load_robot
     from armtraj.timing.classic import (
@@ -109,7 +119,8 @@ _LAZY = {
         "MoveTrajectory", "circ", "lin", "plan_move", "ptp", "spline")},
     "retime": "armtraj.retiming",
     **{name: "armtraj.program" for name in (
-        "Plan", "parse_program", "plan_program", "read_program")},
+        "Plan", "Step", "Zone", "parse_program", "plan_moves", "plan_program",
+        "read_program")},
 }
 
 __all__ = [
@@ -142,6 +153,7 @@ __all__ = [
     "Spline",
     "SplineEnd",
     "ScurveScaling",
+    "Step",
     "SynchronizedPTP",
     "SynchronizedScurvePTP",
     "TimeLaw",
@@ -151,6 +163,7 @@ __all__ = [
     "TrapezoidScaling",
     "UnlimitedMotionError",
     "UnreachableError",
+    "Zone",
     "cartesian_scaling",
     "check",
     "circ",
@@ -158,6 +171,7 @@ __all__ = [
     "joint_path_from_cartesian",
     "lin",
     "list_robots",
+    "plan_moves",
     "load_robot",
     "parse_program",
     "plan_move",

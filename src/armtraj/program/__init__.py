@@ -10,11 +10,15 @@ from armtraj.program.model import (
     Program,
     PtpMove,
     SplineMove,
+    Zone,
 )
-from armtraj.program.plan import Plan, PlannedMove, plan_program
+from armtraj.program.plan import Chain, Plan, PlannedMove, plan_program
 from armtraj.program.reader import parse_program, read_program
+from armtraj.program.sequence import Step, plan_moves
+from armtraj.program.zones import ZoneUse
 
 __all__ = [
+    "Chain",
     "CircMove",
     "LinMove",
     "Move",
@@ -26,7 +30,11 @@ __all__ = [
     "Program",
     "PtpMove",
     "SplineMove",
+    "Step",
+    "Zone",
+    "ZoneUse",
     "parse_program",
+    "plan_moves",
     "plan_program",
     "read_program",
 ]
