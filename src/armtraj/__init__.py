@@ -24,6 +24,8 @@ and the compiled kernels are imported only when something needs them.
 - programs: :func:`read_program`, :func:`parse_program`, :func:`plan_program` (:class:`Plan`);
   sequences of moves with approximation zones: :func:`plan_moves` of :class:`Step` (with a
   :class:`Zone`), planned as the programs' moves are;
+- studies (many programs and parameter variations, on a process pool or Ray, as a table):
+  :func:`read_study`, :func:`run_study` (the rest is :mod:`armtraj.study`);
 - errors: :class:`ArmtrajError` and its subclasses.
 """
 
@@ -114,6 +116,8 @@ _LAZY = {
     "check": "armtraj.trajectory.check",
     "Trajectory": "armtraj.trajectory.trajectory",
     "TrajectorySequence": "armtraj.trajectory.sequence",
+    "read_study": "armtraj.study",
+    "run_study": "armtraj.study",
     **{name: "armtraj.motion.kinds" for name in ("Circ", "Lin", "Profile", "Ptp", "Spline")},
     **{name: "armtraj.trajectory.moves" for name in (
         "MoveTrajectory", "circ", "lin", "plan_move", "ptp", "spline")},
@@ -173,6 +177,8 @@ __all__ = [
     "list_robots",
     "plan_moves",
     "load_robot",
+    "read_study",
+    "run_study",
     "parse_program",
     "plan_move",
     "plan_program",
