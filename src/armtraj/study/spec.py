@@ -105,6 +105,7 @@ class Parameter:
         if self.distribution == "choice":
             return copy.deepcopy(self.values[int(rng.integers(len(self.values)))])
         a, b = (np.asarray(x, dtype=float) for x in self.args)
+        v: Any
         if self.distribution == "uniform":
             v = rng.uniform(a, b)
         elif self.distribution == "normal":

@@ -95,7 +95,7 @@ def write_summary(path: Path, study: Study, table: Any, info: dict[str, Any]) ->
     status = ["ok" if ok[i] else "bad" for i in order[:WORST_ROWS]]
     sections.append(Section("Worst cases", [
         Table(header=cols, rows=rows, status=status,
-              caption=f"failed cases first, then the largest {label}")]))
+              caption=f"failed cases first, then by {label}, the largest first")]))
     blocks: list[Any] = []
     for p in study.parameters:
         fig = _param_plot(table, p, values, ok, label)
