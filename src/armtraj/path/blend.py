@@ -42,7 +42,7 @@ from armtraj._typing import FloatArray
 from armtraj.errors import ArmtrajError
 from armtraj.path.base import JointPath, PathSample
 from armtraj.path.cartesian import CartesianPath, CartesianSample
-from armtraj.spatial.quaternion import _from_matrix, _mul, _to_matrix
+from armtraj.spatial.quaternion import _from_matrix, _to_matrix
 
 __all__ = [
     "BlendedCartesianPath",
@@ -59,6 +59,29 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(32)
 MIN_ZONE_SPEED = 0.05
 #: ``ℓ / r`` below this makes ``u(σ)`` non-monotone (``u' = r + (ℓ - r) w'``, ``w' <= 35/16``).
 MIN_ZONE_LENGTH = 0.6
+
+
+def _groups(idx: np.ndarray) -> list[tuple[int, np.ndarray]]:
+    """``(value, positions)`` of each distinct value of ``idx``, by one stable sort."""
+    if idx.size == 0:
+        return []
+    order = np.argsort(idx, kind="stable")
+    vals = idx[order]
+    cut = np.flatnonzero(np.diff(vals)) + 1
+    return [(int(vals[a]), order[a:b]) for a, b in zip(np.r_[0, cut], np.r_[cut, idx.size],
+                                                          strict=True)]
+
+
+def _qmul(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Hamilton products of ``(N, 4)`` quaternions, row by row."""
+    aw, ax, ay, az = a[:, 0], a[:, 1], a[:, 2], a[:, 3]
+    bw, bx, by, bz = b[:, 0], b[:, 1], b[:, 2], b[:, 3]
+    out = np.empty_like(a)
+    out[:, 0] = aw * bw - ax * bx - ay * by - az * bz
+    out[:, 1] = aw * bx + ax * bw + ay * bz - az * by
+    out[:, 2] = aw * by - ax * bz + ay * bw + az * bx
+    out[:, 3] = aw * bz + ax * by - ay * bx + az * bw
+    return out
 
 
 def smoothstep7(sig: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
@@ -129,9 +152,9 @@ def _rates(Q: Sequence[FloatArray]) -> tuple[FloatArray, FloatArray, FloatArray]
     """Spatial angular rate ``ω = 2 vec(Q' Q*)`` and its first two derivatives (each (N, 3))."""
     Q0, Q1, Q2, Q3 = Q
     C0, C1, C2 = Q0 * _CONJ, Q1 * _CONJ, Q2 * _CONJ
-    w0 = 2.0 * _mul(Q1, C0)
-    w1 = 2.0 * (_mul(Q2, C0) + _mul(Q1, C1))
-    w2 = 2.0 * (_mul(Q3, C0) + 2.0 * _mul(Q2, C1) + _mul(Q1, C2))
+    w0 = 2.0 * _qmul(Q1, C0)
+    w1 = 2.0 * (_qmul(Q2, C0) + _qmul(Q1, C1))
+    w2 = 2.0 * (_qmul(Q3, C0) + 2.0 * _qmul(Q2, C1) + _qmul(Q1, C2))
     return w0[:, 1:], w1[:, 1:], w2[:, 1:]
 
 
@@ -146,9 +169,9 @@ def _quaternion_series(cs: CartesianSample, ref: FloatArray, scale: float) -> li
     Q0 = np.where((Q0 @ ref)[:, None] < 0.0, -Q0, Q0)
     W0, W1, W2 = (_pure(x) for x in (cs.omega * scale, cs.domega * scale ** 2,
                                       cs.ddomega * scale ** 3))
-    Q1 = 0.5 * _mul(W0, Q0)
-    Q2 = 0.5 * (_mul(W1, Q0) + _mul(W0, Q1))
-    Q3 = 0.5 * (_mul(W2, Q0) + 2.0 * _mul(W1, Q1) + _mul(W0, Q2))
+    Q1 = 0.5 * _qmul(W0, Q0)
+    Q2 = 0.5 * (_qmul(W1, Q0) + _qmul(W0, Q1))
+    Q3 = 0.5 * (_qmul(W2, Q0) + 2.0 * _qmul(W1, Q1) + _qmul(W0, Q2))
     return [Q0, Q1, Q2, Q3]
 
 
@@ -227,7 +250,7 @@ class CartesianZone:
             lo = np.where(f < 0, sig, lo)
             hi = np.where(f >= 0, sig, hi)
             new = sig - f / (r + k * 140.0 * s ** 3 * m ** 3)
-            new = np.where((new <= lo) | (new >= hi), 0.5 * (lo + hi), new)
+            new = np.where((new < lo) | (new > hi), 0.5 * (lo + hi), new)  # overshoot only
             done = not sig.size or np.max(np.abs(new - sig)) < 1e-14
             sig = new
             if done:  # quadratic convergence: the last step was below 1e-14, this one ~1e-28
@@ -322,7 +345,9 @@ class BlendedCartesianPath(CartesianPath):
         self.T_start = self.paths[0].T_start
         self.T_end = self.paths[-1].T_end
         self.angle = float(sum(p.angle for p in self.paths))
-        self.kind = "+".join(p.kind for p in self.paths)
+        kinds = sorted({p.kind for p in self.paths})
+        self.kind = ("+".join(p.kind for p in self.paths) if len(self.paths) <= 3
+                     else f"{'/'.join(kinds)} chain of {len(self.paths)} moves")
 
     @property
     def rotation_rate(self) -> float:
@@ -351,9 +376,7 @@ class BlendedCartesianPath(CartesianPath):
         n = sa.size
         T = np.zeros((n, 4, 4))
         out = [np.zeros((n, 3)) for _ in range(6)]
-        idx = self.part(sa)
-        for k in np.unique(idx):
-            m = idx == k
+        for k, m in _groups(self.part(sa)):
             if k % 2 == 0:
                 p = self.paths[k // 2]
                 cs = p.evaluate(np.clip(sa[m] - self.offsets[k // 2], 0.0, p.s_end))
@@ -498,10 +521,8 @@ class BlendedJointPath(JointPath):
     def _evaluate(self, u: FloatArray) -> PathSample:
         n = u.size
         out = [np.zeros((n, self.dof)) for _ in range(4)]
-        idx = self.part(u)
-        for k in np.unique(idx):
-            m = idx == k
-            i = int(k) // 2
+        for k, m in _groups(self.part(u)):
+            i = k // 2
             if k % 2 == 0:
                 vals = self._piece(i, self._s0[i] + self.scales[i] * (u[m] - self.breaks[k]))
             else:
@@ -528,12 +549,19 @@ class CartesianWindow(CartesianPath):
     """
 
     def __init__(self, parent: CartesianPath, s0: float, s1: float) -> None:
+        from armtraj.path.cartesian import rotation_angle
+
         self.parent, self.s0 = parent, float(s0)
         self.s_end = float(s1) - float(s0)
         self.kind = parent.kind
-        self.angle = parent.angle
         self.T_start = parent.evaluate_pose(np.array([self.s0]))[0]
         self.T_end = parent.evaluate_pose(np.array([float(s1)]))[0]
+        # the turn between its ends (the IK's first knot spacing; its refinement does the rest)
+        self.angle = float(rotation_angle(self.T_start, self.T_end))
+
+    def rate_scale(self, s: FloatArray, d1: FloatArray, d2: FloatArray) -> FloatArray:
+        """The parent's, at ``s0 + s``."""
+        return self.parent.rate_scale(np.asarray(s) + self.s0, d1, d2)
 
     def evaluate(self, s: FloatArray) -> CartesianSample:  # type: ignore[override]
         """The parent's sample at ``s0 + s``."""

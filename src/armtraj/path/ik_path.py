@@ -71,7 +71,8 @@ log = logging.getLogger(__name__)
 #: Bound on the refinement rounds (each splits the failing segments in 2 to _MAX_SPLIT parts).
 _MAX_ROUNDS = 60
 _MAX_SPLIT = 8
-#: Bound on the number of knots of one path (reached only next to a singularity).
+#: Bound on the number of knots of one path (reached only next to a singularity), per move of
+#: a blended chain.
 _MAX_KNOTS = 4000
 
 
@@ -434,6 +435,8 @@ def joint_path_from_cartesian(
             if 0.0 < b < L and np.min(np.abs(s_k - b)) > 4.0 * KNOT_MIN_SPACING:
                 s_k = np.sort(np.append(s_k, b))
     lo, hi = np.asarray(robot.q_lower), np.asarray(robot.q_upper)
+    # a chain of moves (a blended path) may have as many knots per move as one move
+    max_knots = _MAX_KNOTS * len(getattr(cpath, "paths", (cpath,)))
     for _ in range(_MAX_ROUNDS):
         cs = cpath.evaluate(s_k)
         q_k = _solve_chain(robot, cpath, s_k, cs.T_world_tool, q0, move)
@@ -530,7 +533,7 @@ def joint_path_from_cartesian(
                 move=move,
             )
         tiny = bad & (h < 2.0 * KNOT_MIN_SPACING)
-        too_many = s_k.size + int(np.sum(n_parts - 1)) > _MAX_KNOTS
+        too_many = s_k.size + int(np.sum(n_parts - 1)) > max_knots
         if np.any(tiny) or too_many:
             # The worst failing segment: the shortest one, else the one nearest a singularity.
             seg_measure = np.minimum(measure[:-1], measure[1:])
@@ -541,7 +544,7 @@ def joint_path_from_cartesian(
             )
             m = float(seg_measure[i])
             text, where = _where(cpath, float(s_k[i]), move)
-            why = f"knots {h[i]:.3g} apart" if not too_many else f"more than {_MAX_KNOTS} knots"
+            why = f"knots {h[i]:.3g} apart" if not too_many else f"more than {max_knots} knots"
             detail = (
                 f"position error {err_p[i].max():.3g} m, orientation error {err_r[i].max():.3g} "
                 f"rad, rate error {max(err_d1[i].max(), err_d2[i].max()):.3g} with {why} "
