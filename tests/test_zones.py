@@ -361,3 +361,56 @@ def test_python_sequence_plans_as_the_program_does():
     with pytest.raises(armtraj.ArmtrajError, match="unknown zone"):
         armtraj.plan_moves(prog.robot, prog.q_start, [armtraj.Step(armtraj.Lin(pose=T1),
                                                                    zone="z7"), steps[2]])
+
+
+def test_each_move_keeps_its_own_limits_on_its_part_of_a_chain():
+    """A slow LIN (speed 0.1) between fast ones: 0.1 m/s on it and in both its zones, faster
+    on its neighbours' own parts (not the whole chain at the slowest move's limits)."""
+    plan = plan_text("""blend: z20
+moves:
+  - lin: {xyz: [0.45, -0.12, -0.20]}
+  - lin: {xyz: [0.45, 0.05, -0.20]}
+    speed: 0.1
+  - lin: {xyz: [0.50, 0.15, -0.15]}
+""")
+    assert [z.kind for z in plan.zones] == ["cartesian", "cartesian"]
+    tr = plan.trajectory
+    v = lambda t0, t1: np.linalg.norm(  # noqa: E731
+        tr.sample(np.linspace(t0, t1, 400)).twist[:, :3], axis=1)
+    z1, z2 = plan.zones
+    assert v(z1.t_in, z2.t_out).max() <= 0.1 * (1 + 1e-6)  # the slow move and its zones
+    assert v(0.0, z1.t_in).max() > 0.2 and v(z2.t_out, plan.duration).max() > 0.2
+    for rep in plan.check():
+        assert rep.ok, rep.summary()
+
+
+def test_piecewise_constraint_rows_are_each_stretchs_own():
+    """Rows and ratios of a piecewise set equal, point by point, those of the plain set of the
+    stretch the point lies in; a bound one stretch leaves unset never binds there."""
+    from armtraj.limits import Limits
+    from armtraj.robot import load_robot
+    from armtraj.timing.constraint_set import ConstraintSet
+    from armtraj.timing.constraints import PathSamples, RowContext
+    from armtraj.timing.piecewise import piecewise_constraints
+
+    robot = load_robot("puma560")
+    path = JointLine(np.zeros(6), np.array([0.5, 0.3, -0.2, 0.4, 0.1, 0.6]))
+    a = Limits.from_robot(robot, joint_velocity=1.0, joint_acceleration=2.0, tool_speed=0.5)
+    b = Limits.from_robot(robot, joint_velocity=0.5, joint_acceleration=2.0)  # no tool speed
+    cset = piecewise_constraints(robot, [0.0, 0.4, 1.0], [a, b])
+    assert cset.limits.tool_speed == 0.5 and cset.check is None
+    s = np.linspace(0.0, 1.0, 11)
+    ps = PathSamples(path, s, robot)
+    ctx = RowContext(np.empty(0), np.full(s.size, np.inf), np.zeros(s.size, dtype=bool))
+    x, u = np.full(s.size, 0.3), np.full(s.size, 0.1)
+    for k, lim in ((s < 0.4, a), (s >= 0.4, b)):
+        plain = ConstraintSet.build(robot, lim)
+        for c in cset.constraints:
+            same = [p for p in plain.constraints if type(p) is type(c.parts[0])]
+            sub = PathSamples.subset(ps, np.flatnonzero(k))
+            if not same:  # tool speed, unset on b: a bound that never binds
+                assert np.all(c.ratio(ps, x, u)[k] < 1e-9)
+                continue
+            sub_ctx = RowContext(np.empty(0), ctx.x_bound[k], ctx.at_rest[k])
+            np.testing.assert_array_equal(c.rows(ps, ctx).lin[k], same[0].rows(sub, sub_ctx).lin)
+            np.testing.assert_array_equal(c.ratio(ps, x, u)[k], same[0].ratio(sub, x[k], u[k]))

@@ -41,7 +41,16 @@ import numpy as np
 
 from armtraj._typing import FloatArray, frozen
 from armtraj.errors import ArmtrajError
-from armtraj.motion.kinds import CLASSIC_SAMPLES, Circ, Lin, MoveType, Ptp, Spline, classic_bounds
+from armtraj.motion.kinds import (
+    CLASSIC_SAMPLES,
+    Circ,
+    Lin,
+    MoveType,
+    Profile,
+    Ptp,
+    Spline,
+    classic_bounds,
+)
 from armtraj.program.model import (
     CircMove,
     LinMove,
@@ -477,6 +486,49 @@ def _cartesian_of(move: Move, T0: FloatArray) -> Any:
         raise _reraise(exc, move) from None
 
 
+def _same_limits(a: Any, b: Any) -> bool:
+    """Whether two :class:`~armtraj.limits.Limits` are equal, bound by bound."""
+    import dataclasses
+
+    return all(np.array_equal(np.asarray(getattr(a, f.name)), np.asarray(getattr(b, f.name)))
+               for f in dataclasses.fields(a))
+
+
+def _chain_timing(robot: Robot, path: Any, moves: list[Move],
+                  zone_u: list[tuple[ZoneUse, float, float]]) -> tuple[Any, Any, Any]:
+    """Time a chain: ``(scaling, result, limits)``.
+
+    Each move's limits hold on its own part, the tighter of two neighbours' in the zone
+    between them (:func:`~armtraj.timing.piecewise.piecewise_constraints`), for the
+    time-optimal profile; the classic laws (one bound on ṡ and s̈ over the whole path) and the
+    third-order solver take the tightest of the chain's limits everywhere. ``limits`` is what
+    the chain was timed under as a whole (the tightest).
+    """
+    from armtraj.limits import Limits
+    from armtraj.motion.kinds import time_law
+
+    profile = moves[0].profile
+    tight = Limits.tightest(m.limits for m in moves)
+    if (profile is not Profile.OPTIMAL or tight.is_set("joint_jerk")
+            or all(_same_limits(m.limits, moves[0].limits) for m in moves[1:])):
+        scaling, result = time_law(robot, path, tight, profile)
+        return scaling, result, tight
+    from armtraj.timing.piecewise import piecewise_constraints
+    from armtraj.timing.topp import solve_time_optimal
+
+    breaks, stretch = [0.0], []
+    for i, m in enumerate(moves):
+        stretch.append(m.limits)
+        if i < len(moves) - 1:
+            _use, u0, u1 = zone_u[i]
+            breaks += [u0, u1]
+            stretch.append(Limits.tightest((m.limits, moves[i + 1].limits)))
+    breaks.append(float(path.s_end))
+    cset = piecewise_constraints(robot, breaks, stretch)
+    result = solve_time_optimal(robot, path, cset.limits, constraints=cset)
+    return result.scaling, result, cset.limits
+
+
 def _plan_chain(program: Program, moves: list[Move], q: FloatArray, t_start: float
                 ) -> tuple[list[PlannedMove], list[ZoneUse], FloatArray]:
     """Plan moves joined by zones: fitted corners, chain paths, one timing per chain.
@@ -484,8 +536,6 @@ def _plan_chain(program: Program, moves: list[Move], q: FloatArray, t_start: flo
     Returns the planned moves (each its chain's share), the zones' outcomes and the end
     configuration.
     """
-    from armtraj.limits import Limits
-    from armtraj.motion.kinds import time_law
     from armtraj.path.blend import BlendedJointPath, PathWindow
     from armtraj.timing.window import ScalingWindow, times_at
     from armtraj.trajectory.moves import MoveTrajectory
@@ -536,9 +586,8 @@ def _plan_chain(program: Program, moves: list[Move], q: FloatArray, t_start: flo
                 zone_u.append((gj[i], z0, z1))
         bounds.append(float(path.s_end))
         gmoves = [m for pc in group for m in pc.moves]
-        limits = Limits.tightest(m.limits for m in gmoves)
         try:
-            scaling, result = time_law(robot, path, limits, gmoves[0].profile)
+            scaling, result, limits = _chain_timing(robot, path, gmoves, zone_u)
         except ArmtrajError as exc:
             s_fail = exc.details.get("s")
             at = gmoves[0]

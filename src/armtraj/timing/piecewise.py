@@ -1,0 +1,195 @@
+"""Limits that change along the path: one stage constraint per stretch of s.
+
+A chain of blended moves is timed as one path, but each move keeps its own limits (a slower
+``speed:`` on one LIN, a ``velocity_scale`` on one PTP). :func:`piecewise_constraints` builds
+the time-optimal solver's constraint set from limits given per stretch ``[b_i, b_{i+1})`` of s:
+each limit of the registry becomes a :class:`PiecewiseConstraint` whose rows and checked ratios
+at a point are those of the stretch the point lies in. The solver needs nothing else: a row is
+a row wherever it comes from, and the dense check reads :meth:`StageConstraint.ratio`.
+
+For the rows to line up, every stretch must limit the same quantities: a bound one stretch sets
+and another leaves unset (``inf``) is, in the latter, set to :data:`UNSET_BOUND` times the
+largest finite bound of any stretch, a bound that never binds (its ratio is below 1e-12).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from armtraj._typing import FloatArray
+from armtraj.errors import ArmtrajError
+from armtraj.limit_registry import SOLVER_ORDER, LimitKind
+from armtraj.limits import Limits
+from armtraj.timing.constraint_set import ConstraintSet
+from armtraj.timing.constraints import (
+    PathSamples,
+    RowContext,
+    StageConstraint,
+    StageRows,
+    build_constraints,
+)
+
+if TYPE_CHECKING:  # pragma: no cover
+    from armtraj.robot.model import Robot
+
+__all__ = ["UNSET_BOUND", "PiecewiseConstraint", "piecewise_constraints"]
+
+#: How far above the largest finite bound a stretch's unset bound is put (module docstring).
+UNSET_BOUND = 1e12
+
+
+def _subset_ctx(ctx: RowContext, index: np.ndarray, k: int) -> RowContext:
+    """The context of the points ``index`` (per-point arrays of length ``k`` are sliced)."""
+
+    def cut(a: Any) -> Any:
+        a = np.asarray(a)
+        return a[index] if a.ndim == 1 and a.size == k else a
+
+    return RowContext(cut(ctx.x_lin), cut(ctx.x_bound), cut(ctx.at_rest), ctx.viscous)
+
+
+class PiecewiseConstraint(StageConstraint):
+    """One limit whose bounds change along the path (see the module docstring).
+
+    Args:
+        breaks: ``(m + 1,)`` increasing s: stretch ``i`` is ``[breaks[i], breaks[i + 1])`` (the
+            last includes its end; points outside fall in the first or last).
+        parts: ``m`` constraints of one type and one set of checked quantities.
+
+    Raises:
+        ArmtrajError: The parts differ in type or quantities, or ``breaks`` does not fit.
+    """
+
+    def __init__(self, breaks: FloatArray, parts: Sequence[StageConstraint]) -> None:
+        b = np.asarray(breaks, dtype=float)
+        if len(parts) < 1 or b.shape != (len(parts) + 1,) or np.any(np.diff(b) < 0):
+            raise ArmtrajError("piecewise constraint: breaks must be (m + 1,) increasing for "
+                               f"m = {len(parts)} parts", field="breaks")
+        first = parts[0]
+        for p in parts[1:]:
+            if type(p) is not type(first) or p.names != first.names:
+                raise ArmtrajError(f"piecewise constraint: parts {type(first).__name__} "
+                                   f"{first.names} and {type(p).__name__} {p.names} differ",
+                                   field="parts")
+        self.breaks = b
+        self.parts = tuple(parts)
+        self.names = first.names
+        self.needs = tuple(dict.fromkeys(n for p in parts for n in p.needs))
+        self.uses_speed_bound = first.uses_speed_bound
+        self.friction_reversals = any(p.friction_reversals for p in parts)
+
+    def _stretches(self, s: FloatArray) -> list[tuple[int, np.ndarray]]:
+        idx = np.clip(np.searchsorted(self.breaks, s, side="right") - 1, 0, len(self.parts) - 1)
+        return [(int(i), np.flatnonzero(idx == i)) for i in np.unique(idx)]
+
+    @property
+    def velocity_type(self) -> bool:
+        """The parts' (they are of one type)."""
+        return self.parts[0].velocity_type
+
+    def joint_of(self, k: int) -> int | None:
+        """The parts' joint of quantity ``k``."""
+        return self.parts[0].joint_of(k)
+
+    def has_viscous(self, ps: PathSamples, ng: int) -> bool:
+        """Whether any part's rows carry a viscous term."""
+        return any(p.has_viscous(ps, ng) for p in self.parts)
+
+    def rows(self, ps: PathSamples, ctx: RowContext) -> StageRows:
+        """Each point's rows from the part of its stretch."""
+        k = ps.s.size
+        lin = ell = None
+        lg = eg = None
+        for i, index in self._stretches(ps.s):
+            r = self.parts[i].rows(PathSamples.subset(ps, index), _subset_ctx(ctx, index, k))
+            if lin is None:
+                lin = np.zeros((k,) + r.lin.shape[1:])
+                ell = np.zeros((k,) + r.ell.shape[1:])
+                lg, eg = r.lin_group, r.ell_group
+            elif r.lin.shape[1:] != lin.shape[1:] or r.ell.shape[1:] != ell.shape[1:]:
+                raise ArmtrajError("piecewise constraint: parts give rows of different shapes",
+                                   field="parts")  # pragma: no cover - the names agree
+            lin[index] = r.lin
+            ell[index] = r.ell  # type: ignore[index]
+        assert lin is not None and ell is not None and lg is not None and eg is not None
+        return StageRows(lin, lg, ell, eg)
+
+    def ratio(self, ps: PathSamples, x: FloatArray, u: FloatArray) -> FloatArray:
+        """Each point's ratios from the part of its stretch."""
+        out = np.zeros((ps.s.size, len(self.names)))
+        for i, index in self._stretches(ps.s):
+            out[index] = self.parts[i].ratio(PathSamples.subset(ps, index), x[index], u[index])
+        return out
+
+    def ratio_at_rest(self, ps: PathSamples, u: FloatArray) -> FloatArray | None:
+        """Each point's ratio at rest from its part (``None`` if no part has one)."""
+        out = None
+        for i, index in self._stretches(ps.s):
+            r = self.parts[i].ratio_at_rest(PathSamples.subset(ps, index), u[index])
+            if r is None:
+                continue
+            if out is None:
+                out = np.full((ps.s.size, len(self.names)), np.nan)
+            out[index] = r
+        if out is None:
+            return None
+        fill = self.ratio(ps, np.zeros(ps.s.size), u)
+        return np.where(np.isnan(out), fill, out)
+
+
+def _filled(items: Sequence[Limits]) -> list[Limits]:
+    """The limits with every bound some stretch sets set in all (module docstring)."""
+    out = [dataclasses.replace(x) for x in items]
+    for spec in SOLVER_ORDER:
+        for fld in spec.fields:
+            vals = np.array([np.broadcast_to(np.asarray(getattr(x, fld), dtype=float),
+                                             np.shape(getattr(items[0], fld)))
+                             for x in items])
+            finite = np.isfinite(vals)
+            if finite.all() or not finite.any():
+                continue
+            big = UNSET_BOUND * np.max(np.abs(np.where(finite, vals, 0.0)), axis=0)
+            big = np.where(big > 0, big, UNSET_BOUND)
+            sign = -1.0 if fld.endswith("_min") else 1.0
+            for k, x in enumerate(out):
+                v = np.where(finite[k], vals[k], sign * big)
+                new = float(v) if spec.kind is LimitKind.NORM else v
+                out[k] = dataclasses.replace(x, **{fld: new})
+    return out
+
+
+def piecewise_constraints(robot: Robot | None, breaks: Sequence[float],
+                          limits: Sequence[Limits]) -> ConstraintSet:
+    """The solver's constraint set of limits given per stretch of the path.
+
+    Args:
+        robot: The robot model (``None`` for joint limits only).
+        breaks: ``(m + 1,)`` increasing s from 0 to the path's end.
+        limits: ``m`` limits, one per stretch, of one dof.
+
+    Returns:
+        A :class:`~armtraj.timing.constraint_set.ConstraintSet` whose ``limits`` is the
+        tightest of them, bound by bound (pass that object as the solver's ``limits``); it has
+        no compiled dense check (the solver checks each constraint's ratios in NumPy).
+
+    Raises:
+        ArmtrajError: The counts do not match, or the limits need a robot.
+    """
+    if len(limits) < 1 or len(breaks) != len(limits) + 1:
+        raise ArmtrajError(f"piecewise limits: {len(breaks)} breaks for {len(limits)} "
+                           "stretches (need one more break than stretches)", field="breaks")
+    env = Limits.tightest(limits)
+    per = [tuple(build_constraints(robot, x, SOLVER_ORDER)) for x in _filled(limits)]
+    cons = tuple(PiecewiseConstraint(np.asarray(breaks, dtype=float), list(group))
+                 for group in zip(*per, strict=True))
+    needs: list[str] = []
+    for c in cons:
+        needs.extend(n for n in c.needs if n not in needs)
+    offsets = np.cumsum([0] + [len(c.names) for c in cons])
+    offsets.setflags(write=False)
+    return ConstraintSet(env, cons, tuple(n for c in cons for n in c.names), offsets,
+                         tuple(needs), None, any(c.needs for c in cons))
