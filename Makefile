@@ -37,8 +37,14 @@ $(BENCHD): $(TESTD)
 	$(INSTALL) -e '.[bench]'
 	touch $@
 
+# The paper's experiment, then the two zone cycles (issue 12): each planned with its zones into
+# out/, and checked with every zone fine (a stop at every point) for the cycle time it saves.
 demo: $(PKG)
 	$(BIN)/python -m armtraj demo -o out
+	for p in puma_pick_place ur5_palletising; do \
+	  $(BIN)/python -m armtraj plan examples/$$p.yaml -o out/$$p && \
+	  $(BIN)/python -m armtraj check examples/$$p.yaml --no-zones || exit 1; \
+	done
 
 # Headless Chromium for the report test (CI runs as root on a fresh machine).
 chromium:

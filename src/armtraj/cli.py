@@ -191,12 +191,21 @@ def _output_dir(args: argparse.Namespace, command: str, protect: Sequence[str] =
     return OutputDir.prepare(args.output, protect=protect, force=args.force, command=command)
 
 
-def _plan(program_path: str, bar: ProgressBar, budget: Any) -> tuple[Any, list[Any]]:
-    """Read, plan and densely check a program; raise InfeasibleError on a violated limit."""
+def _plan(program_path: str, bar: ProgressBar, budget: Any, *,
+          no_zones: bool = False) -> tuple[Any, list[Any]]:
+    """Read, plan and densely check a program; raise InfeasibleError on a violated limit.
+
+    ``no_zones`` plans every zone as ``fine`` (a stop at every point).
+    """
+    import dataclasses
+
     from armtraj.program import plan_program, read_program
 
     bar(0.0, "reading the program")
     program = read_program(program_path)
+    if no_zones:
+        program = dataclasses.replace(program, moves=tuple(
+            dataclasses.replace(m, zone=None) for m in program.moves))
     plan = plan_program(program, progress=lambda f, m: bar(0.6 * f, m), budget=budget)
     bar(0.6, "dense check")
     checks = plan.check(budget=budget)
@@ -247,7 +256,7 @@ def _plan_for_outputs(
     args: argparse.Namespace, bar: ProgressBar, budget: Any, outputs: frozenset[str]
 ) -> tuple[Any, list[Any]]:
     """:func:`_plan`, then the budget of the setpoint files it will write."""
-    plan, checks = _plan(args.program, bar, budget)
+    plan, checks = _plan(args.program, bar, budget, no_zones=getattr(args, "no_zones", False))
     _check_output_budget(plan, budget, outputs)
     return plan, checks
 
@@ -279,8 +288,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
 def cmd_check(args: argparse.Namespace) -> int:
     """``armtraj check PROGRAM``: validate, plan and check; write nothing."""
     with _bar() as bar:
-        plan, checks = _plan(args.program, bar, _budget(args))
-    print(f"{plan.program.source}: OK, {len(plan.moves)} moves, {plan.duration:.6g} s")
+        plan, checks = _plan(args.program, bar, _budget(args), no_zones=args.no_zones)
+    zones = " (every zone fine: --no-zones)" if args.no_zones else ""
+    print(f"{plan.program.source}: OK, {len(plan.moves)} moves, {plan.duration:.6g} s{zones}")
     for pm, rep in zip(plan.moves, checks, strict=True):
         worst = rep.worst
         peak = (
@@ -599,14 +609,17 @@ def _parser() -> _Parser:
     def command(name: str, help_text: str) -> argparse.ArgumentParser:
         return sub.add_parser(name, help=help_text, description=help_text, formatter_class=_Help)
 
+    no_zones = "plan every zone as fine: a stop at every point (to compare cycle times)"
     sp = command("plan", "plan a motion program and write its outputs")
     sp.add_argument("program", help="motion program (.yaml)")
+    sp.add_argument("--no-zones", action="store_true", help=no_zones)
     _common(sp, outputs=True, budget=True)
     _file_outputs(sp)
     sp.set_defaults(func=cmd_plan)
 
     sc = command("check", "validate a program and check its feasibility (writes nothing)")
     sc.add_argument("program", help="motion program (.yaml)")
+    sc.add_argument("--no-zones", action="store_true", help=no_zones)
     _common(sc, outputs=False, budget=True)
     sc.set_defaults(func=cmd_check)
 
