@@ -48,7 +48,7 @@ from armtraj.spatial import rpy_to_matrix
 from armtraj.spatial.quaternion import quat_to_matrix
 from armtraj.tolerances import G_P, G_V
 
-__all__ = ["parse_program", "read_program", "PROGRAM_KEYS", "MOVE_KEYS"]
+__all__ = ["parse_program", "parse_program_mapping", "read_program", "PROGRAM_KEYS", "MOVE_KEYS"]
 
 #: Keys allowed at the top level of a program.
 PROGRAM_KEYS = (
@@ -666,8 +666,31 @@ def parse_program(
     Raises:
         ProgramError: Anything wrong with the program, naming the field, value and line.
     """
+    return parse_program_mapping(load_marked(text, source=source), source=source,
+                                 base_dir=base_dir)
+
+
+def parse_program_mapping(
+    doc: Any, *, source: str = "<mapping>", base_dir: str | Path | None = None
+) -> Program:
+    """Validate a motion program given as its YAML mapping (e.g. one a study changed).
+
+    Mappings and lists read by :func:`~armtraj.program.yamlmarks.load_marked` keep their lines
+    for the messages; plain ones (values set by code) have none.
+
+    Args:
+        doc: The program's mapping.
+        source: Name for messages and the program's default name.
+        base_dir: Folder that relative robot paths are resolved against (default: the current
+            folder).
+
+    Returns:
+        The validated :class:`Program`.
+
+    Raises:
+        ProgramError: Anything wrong with the program, naming the field and value.
+    """
     reader = _Reader(source, Path(base_dir) if base_dir is not None else Path.cwd())
-    doc = load_marked(text, source=source)
     return reader.program(doc)
 
 

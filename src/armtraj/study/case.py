@@ -15,8 +15,6 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from armtraj.errors import ArmtrajError, InfeasibleError
 from armtraj.study.spec import Case, apply_override, load_program_mapping, sim_options
 
@@ -43,21 +41,16 @@ def _mapping(path: str, label: str) -> dict[str, Any]:
 
 
 def _program(case: Case) -> Any:
-    from armtraj.program.reader import parse_program
+    from armtraj.program.reader import parse_program_mapping
 
     doc = copy.deepcopy(_mapping(case.program, case.program_label))
-    if not case.overrides:
-        return parse_program(yaml.safe_dump(doc, sort_keys=False), source=case.program_label,
-                             base_dir=Path(case.program).parent)
     for path, value in case.overrides:
         apply_override(doc, path, value)
-    # The overridden mapping goes through the program reader like any program: its errors are
-    # the reader's own ProgramError (line numbers are those of the overridden text, so the
-    # source says it is not the file as written).
+    # The changed mapping goes through the program reader like any program: its errors are the
+    # reader's own ProgramError, with the lines of the file where the file's values are used.
     shown = ", ".join(f"{k} = {v!r}" for k, v in case.overrides)
-    return parse_program(yaml.safe_dump(doc, sort_keys=False),
-                         source=f"{case.program_label} (case {case.index}: {shown})",
-                         base_dir=Path(case.program).parent)
+    source = f"{case.program_label} (case {case.index}: {shown})" if shown else case.program_label
+    return parse_program_mapping(doc, source=source, base_dir=Path(case.program).parent)
 
 
 def _check(plan: Any, row: dict[str, Any]) -> None:

@@ -27,7 +27,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from armtraj.errors import ProgramError
 
@@ -572,12 +571,13 @@ def parse_study(text: str, *, source: str = "<study>", base_dir: str | Path | No
             (the message names the field and value and carries the reader's reason).
     """
     from armtraj.program.validation import suggest
+    from armtraj.program.yamlmarks import load_marked
 
     base = Path(base_dir) if base_dir is not None else Path.cwd()
     try:
-        doc = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise StudyError(f"{source}: not valid YAML: {' '.join(str(exc).split())}") from None
+        doc = load_marked(text, source=source)  # as programs are read: 1e-3 is a number
+    except ProgramError as exc:
+        raise StudyError(exc.message, **exc.details) from None
     if not isinstance(doc, dict):
         raise StudyError(f"{source}: expected a mapping (programs, vary, ...), got {doc!r}")
     for k in doc:
@@ -677,7 +677,7 @@ def check_study_values(study: Study) -> None:
         StudyError: A value the program reader or the simulation refuses.
     """
     from armtraj.errors import ArmtrajError
-    from armtraj.program.reader import parse_program
+    from armtraj.program.reader import parse_program_mapping
 
     budget = MAX_UPFRONT_CHECKS
     if study.simulated:
@@ -715,29 +715,29 @@ def check_study_values(study: Study) -> None:
                 d = copy.deepcopy(doc)
                 apply_override(d, p.path, v)
                 try:
-                    parse_program(yaml.safe_dump(d, sort_keys=False),
-                                  source=f"{label} with {p.path} = {v!r}",
-                                  base_dir=Path(path).parent)
+                    parse_program_mapping(d, source=f"{label} with {p.path} = {v!r}",
+                                          base_dir=Path(path).parent)
                 except ProgramError as exc:
                     raise StudyError(f"{study.source}: vary.{p.path}: {exc.message}",
                                      field=f"vary.{p.path}", value=v) from None
 
 
 def load_program_mapping(path: str, label: str = "") -> dict[str, Any]:
-    """The YAML mapping of a program file (plain dicts and lists, for overrides).
+    """The YAML mapping of a program file, read as the program reader reads it (with lines).
 
     Raises:
         ProgramError: The file cannot be read, is not YAML, or is not a mapping.
     """
+    from armtraj.program.yamlmarks import load_marked
+
     p = Path(path)
     try:
-        doc = yaml.safe_load(p.read_text("utf-8"))
-    except OSError as exc:
-        raise ProgramError(f"cannot read program {label or p}: {exc.strerror or exc}",
-                           field="path", value=str(p)) from None
-    except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise ProgramError(f"{label or p}: not valid YAML: {' '.join(str(exc).split())}",
-                           field="path") from None
+        text = p.read_text("utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        why = getattr(exc, "strerror", None) or exc
+        raise ProgramError(f"cannot read program {label or p}: {why}", field="path",
+                           value=str(p)) from None
+    doc = load_marked(text, source=label or str(p))
     if not isinstance(doc, dict):
         raise ProgramError(f"{label or p}: expected a program mapping", field="path")
     return doc
