@@ -20,6 +20,8 @@ __all__ = ["write_summary"]
 
 #: Rows of the worst-cases table.
 WORST_ROWS = 10
+#: Points of a parameter plot at most (larger studies are thinned evenly).
+MAX_POINTS = 20_000
 
 
 def _figure(w: float, h: float) -> Any:
@@ -84,19 +86,23 @@ def write_summary(path: Path, study: Study, table: Any, info: dict[str, Any]) ->
     metric, label = _metric(table, simulated)
     values = _floats(table, metric)
     # the worst: failed cases first, then the largest metric
-    order = sorted(range(table.num_rows),
-                   key=lambda i: (bool(ok[i]), -(values[i] if np.isfinite(values[i]) else -1e300)))
+    score = np.where(np.isfinite(values), values, -np.inf)
+    order = np.lexsort((-score, ok))[:WORST_ROWS].tolist()  # failed first, then the largest
     cols = ["case_id", "program", "status", "cycle_time_s", "worst_limit", "worst_ratio"]
     if simulated:
         cols += ["controller", "max_position_error_m", "tracking_passed"]
     cols += [param_column(p.path) for p in study.parameters] + ["error_message"]
-    data = {c: table.column(c).to_pylist() for c in cols}
-    rows = [[_short(data[c][i]) for c in cols] for i in order[:WORST_ROWS]]
-    status = ["ok" if ok[i] else "bad" for i in order[:WORST_ROWS]]
+    worst = table.take(order)
+    data = {c: worst.column(c).to_pylist() for c in cols}
+    rows = [[_short(data[c][k]) for c in cols] for k in range(len(order))]
+    status = ["ok" if ok[i] else "bad" for i in order]
     sections.append(Section("Worst cases", [
         Table(header=cols, rows=rows, status=status,
               caption=f"failed cases first, then by {label}, the largest first")]))
     blocks: list[Any] = []
+    if table.num_rows > MAX_POINTS:  # every k-th case: the plots stay readable and quick
+        keep = np.arange(0, table.num_rows, -(-table.num_rows // MAX_POINTS))
+        table, values, ok = table.take(keep), values[keep], ok[keep]
     for p in study.parameters:
         fig = _param_plot(table, p, values, ok, label)
         if fig is not None:
