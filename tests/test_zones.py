@@ -414,3 +414,36 @@ def test_piecewise_constraint_rows_are_each_stretchs_own():
             sub_ctx = RowContext(np.empty(0), ctx.x_bound[k], ctx.at_rest[k])
             np.testing.assert_array_equal(c.rows(ps, ctx).lin[k], same[0].rows(sub, sub_ctx).lin)
             np.testing.assert_array_equal(c.ratio(ps, x, u)[k], same[0].ratio(sub, x[k], u[k]))
+
+
+def test_chain_outputs_are_continuous_and_jerk_limited_chains_plan(tmp_path):
+    """trajectory.csv of a chain: strictly increasing times and no jump in joint velocity
+    between rows beyond what the acceleration limit allows over one period; the IK path of a
+    Cartesian run is C2 at its zone ends; a chain under joint jerk limits is timed by the
+    third-order solver and keeps them."""
+    import csv
+
+    path = tmp_path / "jerk.yaml"
+    path.write_text(HEAD.replace("tool_acceleration: 3.0}",
+                                 "tool_acceleration: 3.0, joint_jerk: 40.0}")
+                    + "blend: z20\nmoves:\n  - lin: {xyz: [0.45, -0.12, -0.20]}\n"
+                    "  - lin: {xyz: [0.45, 0.05, -0.20]}\n  - lin: {xyz: [0.50, 0.15, -0.15]}\n")
+    out = tmp_path / "out"
+    assert main(["plan", str(path), "-o", str(out), "--outputs", "csv"]) == 0
+    with (out / "trajectory.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    t = np.array([float(r["t"]) for r in rows])
+    assert np.all(np.diff(t) > 0)
+    qd = np.array([[float(r[f"qd{j}"]) for j in range(1, 7)] for r in rows])
+    period = float(np.median(np.diff(t)))
+    assert np.abs(np.diff(qd, axis=0)).max() <= 4.0 * period * (1 + 1e-6)
+    plan = plan_program(read_program(path))
+    assert plan.moves[0].chain is not None
+    assert type(plan.moves[0].chain.result).__name__ == "JerkLimitedResult"
+    for rep in plan.check():
+        assert rep.ok, rep.summary()
+    jp = plan.moves[0].chain.path
+    for b in jp.cartesian.breaks[1:-1]:
+        lo, hi = jp.evaluate(b - 1e-11), jp.evaluate(b + 1e-11)
+        for x, y in zip((lo.q, lo.dq, lo.ddq), (hi.q, hi.dq, hi.ddq), strict=True):
+            assert np.abs(x - y).max() < 1e-6

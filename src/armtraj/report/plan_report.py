@@ -487,8 +487,10 @@ def _figure_specs(
     specs.append(
         (
             "tool_path_3d.png",
-            "The tool path in 3D, coloured by speed.",
-            lambda: plot_tool_path_3d(dense),
+            "The tool path in 3D, coloured by speed"
+            + (", with its zones (circles of the radius used around the corner points)."
+               if plan.zones else "."),
+            lambda: plot_tool_path_3d(dense, zones=plan.zones),
         )
     )
     worst = worst_moves(checks, WORST_MOVES)

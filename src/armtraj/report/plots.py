@@ -352,7 +352,8 @@ def plot_tool_speed(
 
 
 def plot_tool_path_3d(
-    data: MotionData, *, reference: FloatArray | None = None, title: str = "tool path"
+    data: MotionData, *, reference: FloatArray | None = None, title: str = "tool path",
+    zones: Sequence[Any] = (),
 ) -> Figure:
     """The tool point's path in 3D, coloured by speed, start and end marked.
 
@@ -362,6 +363,8 @@ def plot_tool_path_3d(
         data: The sampled motion.
         reference: ``(M, 3)`` geometric path to draw for comparison (e.g. the straight line), m.
         title: Axes title.
+        zones: The plan's :class:`~armtraj.program.zones.ZoneUse`: each corner point marked,
+            with a horizontal circle of the radius used (a cross for a stop).
     """
     step = max(1, math.ceil((data.t.size - 1) / PATH_SEGMENTS))
     keep = np.unique(np.concatenate([np.arange(0, data.t.size, step), [data.t.size - 1]]))
@@ -382,6 +385,16 @@ def plot_tool_path_3d(
         lc = Line3DCollection(segs, cmap="viridis", linewidth=2.2)
         lc.set_array(0.5 * (v[:-1] + v[1:]) if v.size > 1 else v)
         ax.add_collection(lc)
+        ring = np.linspace(0.0, 2.0 * math.pi, 65)
+        for z in zones:
+            c = np.asarray(z.point, dtype=float)
+            if not np.all(np.isfinite(c)):
+                continue
+            if z.kind == "stop":
+                ax.scatter(*c, color="C3", marker="x", s=25, depthshade=False)
+                continue
+            ax.plot(c[0] + z.radius * np.cos(ring), c[1] + z.radius * np.sin(ring),
+                    np.full(ring.size, c[2]), color="C1", linewidth=0.8)
         ax.scatter(*p[0], color="#2ca02c", s=30, label="start", depthshade=False)
         ax.scatter(*p[-1], color="#d62728", s=30, label="end", depthshade=False)
         lo, hi = p.min(axis=0), p.max(axis=0)
