@@ -145,6 +145,8 @@ def test_a_killed_worker_is_retried_and_a_case_that_always_kills_is_lost(tmp_pat
 
 
 def test_an_interrupted_study_resumes_running_only_the_missing_cases(tmp_path):
+    if threading.current_thread() is not threading.main_thread():
+        pytest.skip("Ctrl-C is simulated by interrupting the main thread, which runs no test here")
     study = _grid(tmp_path, 12)
     out = tmp_path / "out"
     log1, log2 = tmp_path / "run1.log", tmp_path / "run2.log"
