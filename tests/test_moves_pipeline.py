@@ -16,7 +16,8 @@ from armtraj.tolerances import JOIN_TOL, LIMIT_RTOL
 from armtraj.trajectory import TrajectorySequence
 from armtraj.trajectory.moves import MoveTrajectory, plan_move
 
-EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "examples").glob("*.yaml"))
+EXAMPLES = sorted(p for p in (Path(__file__).resolve().parents[1] / "examples").glob("*.yaml")
+                  if "study" not in p.name)  # a study is not a program (tests/test_study.py)
 QN = np.radians([0, 45, -180, 0, 45, 0])
 LIM = Limits(dof=6, joint_velocity=np.radians([60, 50, 60, 120, 120, 180]),
              joint_acceleration=np.radians([120, 100, 120, 240, 240, 360]),
@@ -25,10 +26,17 @@ LIM = Limits(dof=6, joint_velocity=np.radians([60, 50, 60, 120, 120, 180]),
 
 @pytest.mark.parametrize("example", EXAMPLES, ids=lambda p: p.name)
 def test_program_moves_are_the_pipelines_moves_bit_for_bit(example):
-    """Every example's moves replanned with plan_move from the same starts: equal durations."""
+    """Every example's moves replanned with plan_move from the same starts: equal durations.
+
+    A move joined to its neighbours by zones is a share of its chain's one path and timing
+    (tests/test_zones.py); the chain's result is the time-optimal one of all its moves."""
     plan = plan_program(read_program(example))
     robot = plan.robot
     for pm in plan.moves:
+        if pm.chain is not None:
+            assert pm.optimal is None and pm.trajectory.result is None
+            assert (pm.chain.result is None) == (pm.move.profile is not Profile.OPTIMAL)
+            continue
         q0 = pm.trajectory.q_start
         again = plan_move(robot, move_type(pm.move, robot.fk(q0)), q0, pm.move.limits,
                           profile=pm.move.profile, g_p=plan.program.g_p)

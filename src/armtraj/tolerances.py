@@ -110,6 +110,14 @@ COMPILED_DYNAMICS_RTOL: float = 1e-12
 #: limits, well inside LIMIT_RTOL.
 PATH_RATE_RTOL: float = 3e-7
 
+#: PATH_RATE_RTOL of the IK along a chain of blended moves (a
+#: :class:`~armtraj.path.blend.BlendedCartesianPath` and its parts). A chain is timed on its
+#: joint path (the time-optimal solver, or a classic law within bounds taken from the joint path
+#: and its forward kinematics), never on the Cartesian curve's own derivatives, so the rates
+#: need no more accuracy than the geometry: the position tolerance g_p still holds everywhere.
+#: 1e-5 takes about 2.4 times fewer knots in a zone (the rate errors fall as h^4 and h^5).
+CHAIN_RATE_RTOL: float = 1e-5
+
 #: Pose residual (m, and rad) at which a configuration counts as reaching a pose exactly, to
 #: rounding: a joint path along a Cartesian path starts at ``q_start`` itself only when
 #: ``q_start``'s tool pose is this close to the path start (otherwise at the IK solution there,

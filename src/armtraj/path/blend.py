@@ -43,6 +43,7 @@ from armtraj.errors import ArmtrajError
 from armtraj.path.base import JointPath, PathSample
 from armtraj.path.cartesian import CartesianPath, CartesianSample
 from armtraj.spatial.quaternion import _from_matrix, _to_matrix
+from armtraj.tolerances import CHAIN_RATE_RTOL
 
 __all__ = [
     "BlendedCartesianPath",
@@ -305,6 +306,8 @@ class BlendedCartesianPath(CartesianPath):
             kept part (``s_own = s - offsets[k]``).
     """
 
+    rate_rtol = CHAIN_RATE_RTOL
+
     def __init__(self, paths: Sequence[CartesianPath], radii: Sequence[float]) -> None:
         if len(paths) < 2 or len(radii) != len(paths) - 1:
             raise ArmtrajError(f"a blended path needs n >= 2 paths and n - 1 radii, got "
@@ -505,6 +508,36 @@ class BlendedJointPath(JointPath):
         self.breaks = np.array(starts)
         self._s0 = np.array(s0)
         self.s_end = float(u)
+        self.s_knots = self._knots()
+
+    def _knots(self) -> FloatArray:
+        """``(n,)`` where the chain's derivatives may change fast or jump, on its parameter.
+
+        The part ends and every piece's own knots (``s_knots``), in its kept part and in the
+        zones next to it: the time-optimal solvers put grid points there.
+        """
+        pts = [self.breaks]
+        for k, p in enumerate(self.pieces):
+            kn = getattr(p, "s_knots", None)
+            if kn is None:
+                continue
+            kn = np.asarray(kn, dtype=float)
+            lam = self.scales[k]
+            kept = (kn >= self._s0[k]) & (kn <= self._s0[k] + lam * (self.breaks[2 * k + 1]
+                                                                  - self.breaks[2 * k]))
+            pts.append(self.breaks[2 * k] + (kn[kept] - self._s0[k]) / lam)
+            if k > 0:  # the zone before: B's window [0, d_b] over the zone's span
+                z = self.zones[k - 1]
+                inb = kn[(kn > 0) & (kn < z.d_b)]
+                pts.append(self.breaks[2 * k - 1] + inb / z.d_b * z.length)
+            if k < len(self.zones):  # the zone after: A's window [end - d_a, end]
+                z = self.zones[k]
+                ina = kn[(kn > p.s_end - z.d_a) & (kn < p.s_end)]
+                pts.append(self.breaks[2 * k + 1] + (ina - (p.s_end - z.d_a)) / z.d_a
+                           * z.length)
+        out = np.unique(np.clip(np.concatenate(pts), 0.0, self.s_end))
+        out.setflags(write=False)
+        return out
 
     def part(self, u: FloatArray) -> np.ndarray:
         """``(N,)`` index of the part each ``u`` falls in: ``2 k`` piece k, ``2 k + 1`` zone k."""
@@ -554,6 +587,7 @@ class CartesianWindow(CartesianPath):
         self.parent, self.s0 = parent, float(s0)
         self.s_end = float(s1) - float(s0)
         self.kind = parent.kind
+        self.rate_rtol = parent.rate_rtol
         self.T_start = parent.evaluate_pose(np.array([self.s0]))[0]
         self.T_end = parent.evaluate_pose(np.array([float(s1)]))[0]
         # the turn between its ends (the IK's first knot spacing; its refinement does the rest)

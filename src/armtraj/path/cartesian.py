@@ -25,7 +25,7 @@ import numpy as np
 from armtraj._typing import ArrayLike, FloatArray
 from armtraj.errors import ArmtrajError
 from armtraj.spatial import axis_angle_to_matrix, matrix_to_axis_angle
-from armtraj.tolerances import ANGLE_EPS, COLLINEAR_EPS, POINT_EPS
+from armtraj.tolerances import ANGLE_EPS, COLLINEAR_EPS, PATH_RATE_RTOL, POINT_EPS
 
 __all__ = [
     "CartesianArc",
@@ -154,6 +154,10 @@ class CartesianPath(ABC):
     kind: str
     T_start: FloatArray
     T_end: FloatArray
+    #: Relative accuracy of the tool path derivatives the IK along the path holds
+    #: (:data:`~armtraj.tolerances.PATH_RATE_RTOL`; a blended chain's is
+    #: :data:`~armtraj.tolerances.CHAIN_RATE_RTOL`).
+    rate_rtol: float = PATH_RATE_RTOL
 
     def _init_orientation(self, R0: FloatArray, R1: FloatArray) -> None:
         self._R0 = R0.copy()

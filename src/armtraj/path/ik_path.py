@@ -12,8 +12,9 @@ so the joint path is C2 and its first and second derivatives agree with the Cart
 every knot. Knots are added until, at check points inside every segment (quarter, half and
 three-quarter way), the tool pose of the interpolated joints lies within ``g_p`` (position, m)
 and ``g_r`` (orientation, rad) of the true pose at the same s, and its tool path derivatives
-agree with the path's to :data:`~armtraj.tolerances.PATH_RATE_RTOL` (so that a speed profile
-planned on the Cartesian path holds on the executed joint motion). A failing segment is split in
+agree with the path's to its ``rate_rtol`` (:data:`~armtraj.tolerances.PATH_RATE_RTOL`, so
+that a speed profile planned on the Cartesian path holds on the executed joint motion; a blended
+chain's is :data:`~armtraj.tolerances.CHAIN_RATE_RTOL`). A failing segment is split in
 as many parts as its error's order in the knot spacing asks for (6 for the pose, 5 and 4 for the
 first and second derivatives), up to 8 per round.
 
@@ -51,7 +52,6 @@ from armtraj.tolerances import (
     G_R,
     IK_EXACT_TOL,
     KNOT_MIN_SPACING,
-    PATH_RATE_RTOL,
     PATH_SINGULAR_TOL,
     SINGULAR_TOL,
 )
@@ -437,6 +437,7 @@ def joint_path_from_cartesian(
     lo, hi = np.asarray(robot.q_lower), np.asarray(robot.q_upper)
     # a chain of moves (a blended path) may have as many knots per move as one move
     max_knots = _MAX_KNOTS * len(getattr(cpath, "paths", (cpath,)))
+    rate_rtol = float(cpath.rate_rtol)
     for _ in range(_MAX_ROUNDS):
         cs = cpath.evaluate(s_k)
         q_k = _solve_chain(robot, cpath, s_k, cs.T_world_tool, q0, move)
@@ -507,8 +508,8 @@ def joint_path_from_cartesian(
         ratios = (
             (err_p.max(axis=1) / g_p, 6),
             (err_r.max(axis=1) / g_r, 6),
-            (err_d1.max(axis=1) / PATH_RATE_RTOL, 5),
-            (err_d2.max(axis=1) / PATH_RATE_RTOL, 4),
+            (err_d1.max(axis=1) / rate_rtol, 5),
+            (err_d2.max(axis=1) / rate_rtol, 4),
         )
         bad = np.zeros(h.size, dtype=bool)
         parts = np.ones(h.size)
@@ -548,7 +549,7 @@ def joint_path_from_cartesian(
             detail = (
                 f"position error {err_p[i].max():.3g} m, orientation error {err_r[i].max():.3g} "
                 f"rad, rate error {max(err_d1[i].max(), err_d2[i].max()):.3g} with {why} "
-                f"(allowed {g_p} m, {g_r} rad, {PATH_RATE_RTOL})"
+                f"(allowed {g_p} m, {g_r} rad, {rate_rtol})"
             )
             if m < PATH_SINGULAR_TOL:
                 raise SingularityError(
