@@ -47,7 +47,8 @@ from armtraj.tolerances import G_P
 from conftest import Q_PAPER
 
 ROOT = Path(__file__).resolve().parents[1]
-EXAMPLES = sorted((ROOT / "examples").glob("*.yaml"))
+EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.yaml")
+                  if "study" not in p.name)  # a study is not a program (tests/test_study.py)
 
 
 @pytest.fixture(scope="module")
