@@ -208,6 +208,18 @@ def test_bad_input_is_one_error_line_exit_2_and_nothing_written(tmp_path, capsys
     assert sorted(p.name for p in tmp_path.iterdir()) == ["in"]
 
 
+def test_ray_not_installed_is_one_error_line_and_nothing_written(tmp_path, capsys, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "ray", None)  # import ray -> ImportError
+    out = tmp_path / "out"
+    study = _grid(tmp_path, 2)
+    assert main(["sweep", str(study), "-o", str(out), "--ray", "auto"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "pip install 'armtraj[ray]'" in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["in"]
+
+
 def test_type_mismatch_names_the_field_value_and_expected(tmp_path):
     with pytest.raises(StudyError) as e:
         run_study(_study(tmp_path, "vary:\n  limits.tool_speed: [fast]\n"), tmp_path / "o")

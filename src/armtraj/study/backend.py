@@ -266,7 +266,12 @@ def _run_pool(fn: Callable[[Any], Any], tasks: Iterable[tuple[int, Any]], worker
 
 
 # ------------------------------------------------------------------------------ Ray
-def _ray() -> Any:
+def require_ray() -> Any:
+    """The ``ray`` module.
+
+    Raises:
+        ArmtrajError: Ray is not installed (the message says how to install it).
+    """
     try:
         import ray
     except ImportError:
@@ -279,7 +284,7 @@ def _ray() -> Any:
 
 def _run_ray(fn: Callable[[Any], Any], tasks: Iterable[tuple[int, Any]], backend: RayBackend,
              emit: Callable[[Outcome], None], max_retries: int) -> None:
-    ray = _ray()
+    ray = require_ray()
     started = False
     if not ray.is_initialized():
         kw: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,

@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from armtraj.errors import OutputError
-from armtraj.study.backend import Backend, Outcome, PoolBackend, run_tasks
+from armtraj.study.backend import Backend, Outcome, PoolBackend, RayBackend, require_ray, run_tasks
 from armtraj.study.case import Status, evaluate_case
 from armtraj.study.spec import MAX_CASES, Case, Study, StudyError, check_study_values, read_study
 from armtraj.study.table import (
@@ -241,6 +241,8 @@ def run_study(
     if unchecked:
         check_study_values(study)
     backend = PoolBackend() if backend is None else backend
+    if isinstance(backend, RayBackend):
+        require_ray()  # before anything is written
     protect = [study.source, *(p for _, p in study.programs)]
     out = OutputDir.prepare(output, protect=[p for p in protect if Path(p).exists()],
                             force=force, command=command)
