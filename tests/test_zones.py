@@ -447,3 +447,15 @@ def test_chain_outputs_are_continuous_and_jerk_limited_chains_plan(tmp_path):
         lo, hi = jp.evaluate(b - 1e-11), jp.evaluate(b + 1e-11)
         for x, y in zip((lo.q, lo.dq, lo.ddq), (hi.q, hi.dq, hi.ddq), strict=True):
             assert np.abs(x - y).max() < 1e-6
+
+
+def test_zone_kernel_equals_its_numpy_reference(chain):
+    """The compiled zone evaluation against the NumPy reference, LIN-CIRC and CIRC-LIN sides
+    (and a CIRC-CIRC corner): every field to 1e-12 of its scale."""
+    B2 = CartesianArc.through(chain.paths[1].T_end, [0.5, 0.5, 0.6],
+                              pose([0.35, 0.55, 0.55], [0.2, 0.0, 0.3]))
+    zones = [*chain.zones, CartesianZone.between(chain.paths[1], B2, 0.05)]
+    for z in zones:
+        u = np.linspace(0.0, z.length, 257)
+        for a, b in zip(z.evaluate(u), z.evaluate_reference(u), strict=True):
+            assert np.abs(a - b).max() <= 1e-12 * max(1.0, np.abs(b).max())

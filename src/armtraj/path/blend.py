@@ -207,11 +207,11 @@ class CartesianZone:
             raise ArmtrajError(f"zone radius {r} m must lie in (0, {min(A.s_end, B.s_end)}] m",
                                field="blend", value=r)
         ref = _from_matrix(A.T_end[None, :3, :3])[0]
-        z = cls(A, B, float(r), float(r), ref)
-        sig = 0.5 * (_GL_X + 1.0)
-        speed = np.linalg.norm(z._curve(sig)[0][1], axis=1)
-        length = float(0.5 * np.dot(_GL_W, speed))
-        dense = np.linalg.norm(z._curve(np.linspace(0.0, 1.0, 65))[0][1], axis=1)
+        z = cls(A, B, float(r), float(r), ref)  # ℓ = r: u = r σ, so |dc/dσ| = r |dp/du|
+        sig = np.concatenate([0.5 * (_GL_X + 1.0), np.linspace(0.0, 1.0, 65)])
+        speed = r * np.linalg.norm(z.evaluate(r * sig).dp, axis=1)
+        length = float(0.5 * np.dot(_GL_W, speed[:_GL_X.size]))
+        dense = speed[_GL_X.size:]
         if dense.min() < MIN_ZONE_SPEED * r or length < MIN_ZONE_LENGTH * r:
             raise ArmtrajError(
                 f"zone of {r} m between {A.kind} and {B.kind}: the corner turns back on "
@@ -265,7 +265,27 @@ class CartesianZone:
         return sig, s1, s2, s3
 
     def evaluate(self, u: FloatArray) -> CartesianSample:
-        """The zone's poses and derivatives with respect to the chain parameter ``u``."""
+        """The zone's poses and derivatives with respect to the chain parameter ``u``.
+
+        Compiled (:func:`armtraj.path._blend_nb.zone_kernel`) when both sides are a LIN or a
+        CIRC; equal to :meth:`evaluate_reference` to rounding.
+        """
+        par = _kernel_sides(self)
+        if par is None:
+            return self.evaluate_reference(u)
+        from armtraj.path._blend_nb import zone_kernel
+
+        ua = np.ascontiguousarray(np.asarray(u, dtype=float).ravel())
+        n = ua.size
+        T = np.empty((n, 4, 4))
+        out = [np.empty((n, 3)) for _ in range(6)]
+        zone_kernel(ua, self.r, self.length, float(self.A.s_end), par[0], par[1], par[2],
+                    par[3], T, *out)
+        dp, ddp, dddp, omega, domega, ddomega = out
+        return CartesianSample(T, dp, ddp, omega, domega, dddp, ddomega)
+
+    def evaluate_reference(self, u: FloatArray) -> CartesianSample:
+        """:meth:`evaluate` in NumPy, for any two Cartesian paths (the kernel's reference)."""
         sig, s1, s2, s3 = self.sigma(u)
         pos, quat = self._curve(sig)
         om = _rates(quat)
@@ -284,6 +304,52 @@ class CartesianZone:
         T[:, :3, 3] = pos[0]
         T[:, 3, 3] = 1.0
         return CartesianSample(T, dp, ddp, omega, domega, dddp, ddomega)
+
+
+def _side_params(path: CartesianPath) -> FloatArray | None:
+    """The kernel's description of a LIN or CIRC (``None`` for another path)."""
+    from armtraj.path._blend_nb import N_SIDE
+    from armtraj.path.cartesian import CartesianArc, CartesianLine
+
+    par = np.zeros(N_SIDE)
+    if isinstance(path, CartesianLine):
+        par[0] = 0.0
+        par[1:4] = path._p0
+        par[4:7] = path._dir
+    elif isinstance(path, CartesianArc):
+        par[0] = 1.0
+        par[1:4] = path._c
+        par[4:7] = path._e1
+        par[7:10] = path._e2
+        par[10] = path.radius
+    else:
+        return None
+    par[11:15] = _from_matrix(path._R0[None])[0]
+    par[15:18] = path._axis
+    par[18] = path.rotation_rate
+    return par
+
+
+def _kernel_sides(zone: CartesianZone) -> tuple[FloatArray, FloatArray, float, float] | None:
+    """Both sides' kernel parameters and quaternion signs towards the corner's (cached)."""
+    got = zone.__dict__.get("_kernel")
+    if got is None:
+        a, b = _side_params(zone.A), _side_params(zone.B)
+        if a is None or b is None:
+            got = ()
+        else:
+
+            def closed(par: FloatArray, s: float) -> FloatArray:
+                h = 0.5 * par[18] * s
+                e = np.array([math.cos(h), *(par[15:18] * math.sin(h))])
+                return _qmul(par[None, 11:15], e[None])[0]
+
+            # the closed form's sign at the corner, against the reference's (the corner's)
+            sa = 1.0 if closed(a, zone.A.s_end) @ zone._ref >= 0 else -1.0
+            sb = 1.0 if closed(b, 0.0) @ zone._ref >= 0 else -1.0
+            got = (a, b, sa, sb)
+        object.__setattr__(zone, "_kernel", got)
+    return got if got else None
 
 
 class BlendedCartesianPath(CartesianPath):
