@@ -7,6 +7,13 @@ that defines a fixture of the same name uses its own.
 
 from __future__ import annotations
 
+import contextlib
+import io
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
 import numpy as np
 import pytest
 
@@ -49,12 +56,71 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     rank = {name: (k, i) for k, group in enumerate(OPENING_GROUPS)
             for i, name in enumerate(group)}
 
-    def key(item: pytest.Item) -> tuple[bool, tuple[int, int]]:
+    def module_of(item: pytest.Item) -> str:
         module = item.module.__name__ if getattr(item, "module", None) else ""
+        return module.rsplit(".", 1)[-1]
+
+    def key(item: pytest.Item) -> tuple[bool, tuple[int, int]]:
         return (item.get_closest_marker("spawns") is not None,
-                rank.get(module.rsplit(".", 1)[-1], (len(OPENING_GROUPS), 0)))
+                rank.get(module_of(item), (len(OPENING_GROUPS), 0)))
 
     items.sort(key=key)
+    # Work units of ``--dist loadgroup`` (pyproject.toml): each opening group goes whole to one
+    # worker, the first to the first worker and the second to the other, and the tests of the
+    # shared `armtraj reproduce` run (:func:`paper_reproduced`) all go to the worker that makes
+    # it, so that it is made once. Every other test is a unit of its own, handed to whichever
+    # worker is free, in the order above.
+    for item in items:
+        k = rank.get(module_of(item), (None,))[0]
+        if k is not None and item.get_closest_marker("spawns") is None:
+            item.add_marker(pytest.mark.xdist_group(f"opening{k}"))
+        elif "paper_reproduced" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.xdist_group("paper_reproduced"))
+
+
+@dataclass(frozen=True)
+class Reproduced:
+    """One ``armtraj reproduce -o DIR`` run (see :func:`paper_reproduced`)."""
+
+    #: The :class:`armtraj.report.paper_report.PaperRun` the command computed and wrote.
+    run: Any
+    #: The output folder ``DIR``.
+    out: Path
+    #: What the command printed on stdout.
+    printed: str
+    #: ``DIR/summary.json``.
+    summary: dict[str, Any]
+
+
+@pytest.fixture(scope="session")
+def paper_reproduced(tmp_path_factory: pytest.TempPathFactory) -> Reproduced:
+    """``armtraj reproduce -o DIR`` through :func:`armtraj.cli.main`, once for the session.
+
+    The paper's run with its tracking and smoothed parts and all of its outputs (some 15 s):
+    the tests of `reproduce`'s outputs (test_paper*.py, test_examples.py,
+    test_readme_commands.py) all read this one run instead of making their own; they only
+    read it. The :class:`PaperRun` the command wrote is kept too (a spy on ``run_paper``),
+    so that tests of its motions see exactly what the outputs were written from.
+    """
+    from armtraj.cli import main
+    from armtraj.report import paper_report
+
+    runs = []
+    real = paper_report.run_paper
+
+    def spy(*args: Any, **kwargs: Any) -> Any:
+        runs.append(real(*args, **kwargs))
+        return runs[-1]
+
+    out = tmp_path_factory.mktemp("reproduce") / "paper"
+    printed = io.StringIO()
+    with pytest.MonkeyPatch.context() as mp, contextlib.redirect_stdout(printed):
+        mp.setattr(paper_report, "run_paper", spy)
+        code = main(["reproduce", "-o", str(out)])
+    assert code == 0, printed.getvalue()
+    assert len(runs) == 1, "armtraj reproduce no longer calls paper_report.run_paper once"
+    summary = json.loads((out / "summary.json").read_text())
+    return Reproduced(run=runs[0], out=out, printed=printed.getvalue(), summary=summary)
 
 
 def pose(R: np.ndarray, p: np.ndarray) -> np.ndarray:

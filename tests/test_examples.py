@@ -96,9 +96,10 @@ def test_paper_table1_line_is_straight_held_and_within_the_limits():
     assert np.all(np.abs(smp.qdd[:, :3]) <= np.asarray(lim.joint_acceleration[:3]) * (1 + 1e-3))
 
 
-def test_reproduce_writes_the_comparison(tmp_path, capsys):
-    out = tmp_path / "paper"
-    assert main(["reproduce", "-o", str(out)]) == 0
+def test_reproduce_writes_the_comparison(paper_reproduced):
+    # `armtraj reproduce -o DIR` through armtraj.cli.main, run once per session (conftest.py)
+    out = paper_reproduced.out
+    assert paper_reproduced.printed.startswith("paper Table 1: time-optimal ")
     s = json.loads((out / "summary.json").read_text())
     # The paper's claim: shorter than the trapezoidal profile under the same limits.
     assert 0 < s["optimal"]["duration_s"] < s["trapezoid"]["duration_s"]

@@ -93,15 +93,11 @@ def _readme_tracking_rows() -> dict[str, tuple[str, str, str]]:
 
 
 @pytest.fixture(scope="module")
-def reproduce_tracking(tmp_path_factory):
-    """tracking.json as ``armtraj reproduce`` writes it."""
+def reproduce_tracking(paper_reproduced):
+    """tracking.json as ``armtraj reproduce`` writes it (the session's run, tests/conftest.py)."""
     import json
 
-    from armtraj.report.paper_report import run_paper, write_paper_outputs
-
-    out = tmp_path_factory.mktemp("paper")
-    write_paper_outputs(run_paper(smoothed=False), out)
-    return json.loads((out / "tracking.json").read_text())
+    return json.loads((paper_reproduced.out / "tracking.json").read_text())
 
 
 def test_reproduce_tracking_holds_the_readme_table(reproduce_tracking):

@@ -13,14 +13,13 @@ from armtraj.tolerances import LIMIT_RTOL
 
 
 @pytest.fixture(scope="module")
-def reproduced(tmp_path_factory):
-    """One run of what `armtraj reproduce` runs and writes: (PaperRun, summary.json, folder)."""
-    from armtraj.report.paper_report import run_paper, write_paper_outputs
+def reproduced(paper_reproduced):
+    """`armtraj reproduce`'s run and outputs: (PaperRun, summary.json, folder).
 
-    out = tmp_path_factory.mktemp("paper_smoothed")
-    run = run_paper()
-    write_paper_outputs(run, out)
-    return run, json.loads((out / "summary.json").read_text()), out
+    The session's one run of the command (``paper_reproduced``, tests/conftest.py).
+    """
+    out = paper_reproduced.out
+    return paper_reproduced.run, json.loads((out / "summary.json").read_text()), out
 
 
 def test_the_jerk_limits_are_k_times_the_acceleration_limits_on_joints_1_to_3(reproduced):

@@ -62,11 +62,24 @@ def test_the_readme_has_the_commands_it_documents():
     assert {c[0] for c in COMMANDS} >= {"plan", "check", "simulate", "reproduce", "robots"}
 
 
+#: The reproduce command reads the session's one run of it (tests/conftest.py), on its worker.
+_SHARED = pytest.mark.xdist_group("paper_reproduced")
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("argv", COMMANDS, ids=[c[0] for c in COMMANDS])
-def test_readme_command_gives_the_readme_numbers(argv, tmp_path, capsys):
-    out = _run(argv, tmp_path)
-    printed = capsys.readouterr().out
+@pytest.mark.parametrize("argv", [pytest.param(c, id=c[0], marks=[_SHARED] * (c[0] == "reproduce"))
+                                  for c in COMMANDS])
+def test_readme_command_gives_the_readme_numbers(argv, tmp_path, capsys, request):
+    if argv[0] == "reproduce":
+        # The session's run of `armtraj reproduce -o DIR` through the same main() is this
+        # command (only its output folder is elsewhere, as for every command here).
+        assert len(argv) == 3 and argv[1] == "-o", argv
+        shared = request.getfixturevalue("paper_reproduced")
+        out, printed = shared.out, shared.printed
+        assert printed.startswith("paper Table 1: time-optimal ")
+    else:
+        out = _run(argv, tmp_path)
+        printed = capsys.readouterr().out
     if argv[0] == "simulate":
         assert "--controller" in argv
         controller = argv[argv.index("--controller") + 1]
