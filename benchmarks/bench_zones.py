@@ -12,6 +12,10 @@
    zone fine in the same run (the peer: this project's stop-to-stop pipeline); per-move cost
    and its growth (target: 200 moves in 1 s, linear in the number of moves).
 
+Times are the process's CPU time (``time.process_time``; the planner runs on one thread), which
+a shared machine's other load does not stretch as it stretches the wall clock; the wall time is
+printed beside it.
+
 Run: ``.venv/bin/python benchmarks/bench_zones.py``. Writes ``results/zones.json``.
 """
 
@@ -86,12 +90,8 @@ def examples() -> list[dict]:
     for name in ("puma_pick_place", "ur5_palletising"):
         prog = read_program(EXAMPLES / f"{name}.yaml")
         plan_program(prog)  # warm-up
-        t0 = time.perf_counter()
-        zp = plan_program(prog)
-        tz = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        fp = plan_program(fine(prog))
-        tf = time.perf_counter() - t0
+        zp, tz, _ = timed(lambda: plan_program(prog))  # noqa: B023
+        fp, tf, _ = timed(lambda: plan_program(fine(prog)))  # noqa: B023
         worst = max(r.worst.ratio for r in zp.check())
         zex, dev = bounds(zp)
         rows.append({"program": name, "moves": len(prog.moves), "cycle_zones_s": zp.duration,
@@ -130,18 +130,22 @@ def random_program(n: int, seed: int = 2) -> str:
     return HEAD + "\n".join(lines) + "\n"
 
 
+def timed(fn):
+    """``(result, CPU seconds, wall seconds)`` of ``fn()``."""
+    c0, w0 = time.process_time(), time.perf_counter()
+    out = fn()
+    return out, time.process_time() - c0, time.perf_counter() - w0
+
+
 def scaling() -> list[dict]:
     rows = []
     plan_program(parse_program(random_program(10)))  # warm-up
     for n in (50, 100, 200, 400):
         prog = parse_program(random_program(n))
-        t0 = time.perf_counter()
-        zp = plan_program(prog)
-        tz = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        fp = plan_program(fine(prog))
-        tf = time.perf_counter() - t0
-        rows.append({"moves": n, "plan_zones_s": tz, "plan_fine_s": tf,
+        zp, tz, wz = timed(lambda: plan_program(prog))  # noqa: B023
+        fp, tf, wf = timed(lambda: plan_program(fine(prog)))  # noqa: B023
+        rows.append({"moves": n, "plan_zones_s": tz, "plan_fine_s": tf, "wall_zones_s": wz,
+                     "wall_fine_s": wf,
                      "per_move_zones_ms": 1e3 * tz / n, "per_move_fine_ms": 1e3 * tf / n,
                      "cycle_zones_s": zp.duration, "cycle_fine_s": fp.duration,
                      "stops": sum(z.kind == "stop" for z in zp.zones)})
@@ -159,11 +163,13 @@ def main() -> None:
               f"{r['zone_bound_excess_over_g_p']:>9.3f} {r['segment_deviation_over_g_p']:>8.3f} "
               f"{r['reduced']:>4}/{r['zones']}")
     sc = scaling()
-    print("\nrandom blended programs (PUMA 560): planning + timing, zones vs fine in the same run")
-    print(f"{'moves':>6} {'zones [s]':>10} {'fine [s]':>9} {'zones/fine':>10} "
+    print("\nrandom blended programs (PUMA 560): planning + timing, zones vs fine in the same run "
+          "(CPU s; wall s in brackets)")
+    print(f"{'moves':>6} {'zones [s]':>17} {'fine [s]':>16} {'zones/fine':>10} "
           f"{'ms/move zones':>14} {'ms/move fine':>13} {'stops':>6}")
     for r in sc:
-        print(f"{r['moves']:>6} {r['plan_zones_s']:>10.3f} {r['plan_fine_s']:>9.3f} "
+        print(f"{r['moves']:>6} {r['plan_zones_s']:>8.3f} ({r['wall_zones_s']:>6.2f}) "
+              f"{r['plan_fine_s']:>7.3f} ({r['wall_fine_s']:>6.2f}) "
               f"{r['plan_zones_s'] / r['plan_fine_s']:>10.2f} {r['per_move_zones_ms']:>14.2f} "
               f"{r['per_move_fine_ms']:>13.2f} {r['stops']:>6}")
     grow = sc[-1]["per_move_zones_ms"] / sc[0]["per_move_zones_ms"]
