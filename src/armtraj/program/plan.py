@@ -386,46 +386,25 @@ class _Piece:
 def _cartesian_piece(program: Program, moves: list[Move], run: list[Any],
                      radii: list[float], q: FloatArray) -> _Piece:
     """One IK path along a run of Cartesian moves joined by zones (errors name the move)."""
-    from armtraj.path.blend import BlendedCartesianPath, CartesianWindow
-    from armtraj.path.ik_path import CartesianJointPath, joint_path_from_cartesian
-    from armtraj.tolerances import G_R
+    from armtraj.path.blend import BlendedCartesianPath
+    from armtraj.path.ik_path import joint_path_from_cartesian
 
     first = moves[0]
     try:
         chain = BlendedCartesianPath(run, radii)
     except ArmtrajError as exc:
         raise _reraise(exc, first) from None
-    # IK part by part (each kept stretch of a move, each zone), every part from the end of the
-    # one before: the parts converge apart, so the cost is the moves' own, not rounds x chain;
-    # the knot they share has the same q, q', q'' from both (one IK, one geometry there)
-    knots: list[Any] = []
-    q_k = np.asarray(q, dtype=float)
-    err_p = err_r = 0.0
-    for a, b in zip(chain.breaks[:-1], chain.breaks[1:], strict=True):
-        if b - a <= 1e-12 * max(1.0, chain.s_end):
-            continue
-        try:
-            part = joint_path_from_cartesian(program.robot, CartesianWindow(chain, a, b), q_k,
-                                             g_p=program.g_p)
-        except ArmtrajError as exc:
-            details = dict(exc.details)
-            s_fail = details.get("s")
-            at = first
-            if isinstance(s_fail, float):
-                s_fail += float(a)
-                details["s"] = s_fail
-                at = moves[int(np.clip(np.searchsorted(chain.breaks[1::2], s_fail), 0,
-                                       len(moves) - 1))]
-            raise _reraise(type(exc)(exc.message, **details), at) from None
-        skip = 1 if knots else 0
-        knots.append((part.s_knots[skip:] + a, part.q_knots[skip:], part.dq_knots[skip:],
-                      part.ddq_knots[skip:]))
-        err_p, err_r = max(err_p, part.position_error), max(err_r, part.orientation_error)
-        q_k = np.asarray(part.q_knots[-1], dtype=float)
-    s_k, q_all, dq_all, ddq_all = (np.concatenate(x) for x in zip(*knots, strict=True))
-    s_k[-1] = chain.s_end
-    jp = CartesianJointPath(chain, s_k, q_all, dq_all, ddq_all, g_p=program.g_p, g_r=G_R,
-                            position_error=err_p, orientation_error=err_r)
+    # one IK along the whole run (its zones' ends are knots from the start): with the compiled
+    # zone curve this is cheaper than a call per part (3.7 against 5.3 s of CPU for 200 moves)
+    try:
+        jp = joint_path_from_cartesian(program.robot, chain, q, g_p=program.g_p)
+    except ArmtrajError as exc:
+        s_fail = exc.details.get("s")
+        at = first
+        if isinstance(s_fail, float):
+            at = moves[int(np.clip(np.searchsorted(chain.breaks[1::2], s_fail), 0,
+                                   len(moves) - 1))]
+        raise _reraise(exc, at) from None
     n = len(moves) - 1
     ends = [float(chain.breaks[2 * i + 1] + 0.5 * chain.zones[i].length) for i in range(n)]
     return _Piece(list(moves), jp, ends + [jp.s_end], [], run[-1].s_end, run[0].s_end)
