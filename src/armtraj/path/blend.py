@@ -461,7 +461,7 @@ class BlendedCartesianPath(CartesianPath):
         """``(N, 4, 4)`` tool poses along the chain."""
         return self.evaluate(s).T_world_tool
 
-    pose = evaluate_pose
+    pose = evaluate_pose  # type: ignore[assignment]
 
     def _position(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         cs = self.evaluate(s)
@@ -673,7 +673,7 @@ class CartesianWindow(CartesianPath):
         return self.parent.evaluate_pose(np.clip(self._check_s(s) + self.s0, 0.0,
                                                  self.parent.s_end))
 
-    pose = evaluate_pose
+    pose = evaluate_pose  # type: ignore[assignment]
 
     def _position(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         cs = self.evaluate(s)

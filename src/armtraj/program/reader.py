@@ -582,10 +582,9 @@ class _Reader(Validator):
         for a, b in zip(out[:-1], out[1:], strict=True):
             if a.zone is not None and a.profile is not b.profile:
                 item = moves[a.index]
-                key = next((k for k in _ZONE_KEYS if isinstance(item, dict) and k in item),
-                           None)
-                where: Any = item if key is not None else doc
-                key = key or next(k for k in _ZONE_KEYS if k in doc)
+                own = [k for k in _ZONE_KEYS if isinstance(item, dict) and k in item]
+                where: Any = item if own else doc
+                key = own[0] if own else next(k for k in _ZONE_KEYS if k in doc)
                 raise self.fail(
                     where, key, f"moves[{a.index}].{key}",
                     f"cannot blend into move {b.number}: a chain of blended moves is timed as "

@@ -503,8 +503,8 @@ def _figure_specs(
                 lambda: plot_move_details(move_details(plan, checks, worst)),
             )
         )
-    optimal = [i for i in range(n_moves) if plan.moves[i].optimal is not None
-               or (plan.moves[i].chain is not None and plan.moves[i].chain.result is not None)]
+    optimal = [i for i, pm in enumerate(plan.moves) if pm.optimal is not None
+               or (pm.chain is not None and pm.chain.result is not None)]
     if optimal:
         picked = optimal
         if len(optimal) > WORST_MOVES:

@@ -102,21 +102,21 @@ class PiecewiseConstraint(StageConstraint):
     def rows(self, ps: PathSamples, ctx: RowContext) -> StageRows:
         """Each point's rows from the part of its stretch."""
         k = ps.s.size
-        lin = ell = None
-        lg = eg = None
-        for i, index in self._stretches(ps.s):
-            r = self.parts[i].rows(PathSamples.subset(ps, index), _subset_ctx(ctx, index, k))
-            if lin is None:
-                lin = np.zeros((k,) + r.lin.shape[1:])
-                ell = np.zeros((k,) + r.ell.shape[1:])
-                lg, eg = r.lin_group, r.ell_group
-            elif r.lin.shape[1:] != lin.shape[1:] or r.ell.shape[1:] != ell.shape[1:]:
+        got = [(index, self.parts[i].rows(PathSamples.subset(ps, index),
+                                          _subset_ctx(ctx, index, k)))
+               for i, index in self._stretches(ps.s)]
+        if not got:  # no points
+            return self.parts[0].rows(ps, ctx)
+        first = got[0][1]
+        lin = np.zeros((k,) + first.lin.shape[1:])
+        ell = np.zeros((k,) + first.ell.shape[1:])
+        for index, r in got:
+            if r.lin.shape[1:] != lin.shape[1:] or r.ell.shape[1:] != ell.shape[1:]:
                 raise ArmtrajError("piecewise constraint: parts give rows of different shapes",
                                    field="parts")  # pragma: no cover - the names agree
             lin[index] = r.lin
-            ell[index] = r.ell  # type: ignore[index]
-        assert lin is not None and ell is not None and lg is not None and eg is not None
-        return StageRows(lin, lg, ell, eg)
+            ell[index] = r.ell
+        return StageRows(lin, first.lin_group, ell, first.ell_group)
 
     def ratio(self, ps: PathSamples, x: FloatArray, u: FloatArray) -> FloatArray:
         """Each point's ratios from the part of its stretch."""
@@ -158,7 +158,8 @@ def _filled(items: Sequence[Limits]) -> list[Limits]:
             for k, x in enumerate(out):
                 v = np.where(finite[k], vals[k], sign * big)
                 new = float(v) if spec.kind is LimitKind.NORM else v
-                out[k] = dataclasses.replace(x, **{fld: new})
+                changes: dict[str, Any] = {fld: new}
+                out[k] = dataclasses.replace(x, **changes)
     return out
 
 
