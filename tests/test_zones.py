@@ -187,7 +187,11 @@ def _bounds_hold(plan):
         m = (t >= z.t_in) & (t <= z.t_out)
         inside |= m
         corner = segs[z.move].T_end[:3, 3]
-        assert np.linalg.norm(p[m] - corner, axis=1).max() <= z.radius + g_p
+        np.testing.assert_allclose(z.point, corner, atol=1e-9)
+        far = np.linalg.norm(p[m] - corner, axis=1).max()
+        assert far <= z.radius + g_p and z.max_distance <= z.radius + g_p
+        assert far <= z.max_distance + 1e-6  # the plan's own measure, on a finer grid
+        assert z.corner_speed <= z.speed_limit * (1 + 1e-6)
     dev = np.min([s.position_deviation(p[~inside]) for s in segs], axis=0)
     assert dev.max() <= g_p
     for pm, rep in zip(plan.moves, plan.check(), strict=True):

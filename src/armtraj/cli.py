@@ -302,7 +302,8 @@ def cmd_check(args: argparse.Namespace) -> int:
     for z in plan.zones:
         d = z.as_dict()
         used = ("a stop" if z.kind == "stop" else
-                f"{d['used_radius_mm']:.4g} mm ({z.kind}), {z.time_in_zone:.4g} s in it")
+                f"{d['used_radius_mm']:.4g} mm ({z.kind}), {z.time_in_zone:.4g} s in it, the "
+                f"tool within {d['max_distance_mm']:.4g} mm of the point")
         note = f"; {z.reason}" if z.reason else ""
         print(f"  zone {d['programmed']} from move {d['move']} into move {d['into_move']}: "
               f"{used}{note}")

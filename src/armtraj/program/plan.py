@@ -60,7 +60,7 @@ from armtraj.program.model import (
     PtpMove,
     SplineMove,
 )
-from armtraj.program.zones import ZoneUse, fit_cartesian_corner, fit_joint_corner, zone_speeds
+from armtraj.program.zones import ZoneUse, fit_cartesian_corner, fit_joint_corner, zone_measures
 from armtraj.robot.model import Robot
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -581,10 +581,11 @@ def _plan_chain(program: Program, moves: list[Move], q: FloatArray, t_start: flo
         if zone_u:
             tz = times_at(scaling, np.array([[u0, u1] for _u, u0, u1 in zone_u]).ravel())
             for n, (use, u0, u1) in enumerate(zone_u):
-                v, cap = zone_speeds(robot, path, scaling, limits, u0, u1, tz[2 * n],
-                                     tz[2 * n + 1])
+                v, cap, far = zone_measures(robot, path, scaling, limits, use.point,
+                                            tz[2 * n], tz[2 * n + 1])
                 timed[use.move] = replace(use.timed(t + tz[2 * n], t + tz[2 * n + 1]),
-                                          u_range=(u0, u1), corner_speed=v, speed_limit=cap)
+                                          u_range=(u0, u1), corner_speed=v, speed_limit=cap,
+                                          max_distance=far)
         dt_each = (time.perf_counter() - t0) / len(moves)
         for i, m in enumerate(gmoves):
             if len(gmoves) == 1:

@@ -43,7 +43,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from armtraj.program.model import Move, Zone
     from armtraj.robot.model import Robot
 
-__all__ = ["ZoneUse", "fit_cartesian_corner", "fit_joint_corner", "zone_speeds"]
+__all__ = ["ZoneUse", "fit_cartesian_corner", "fit_joint_corner", "zone_measures"]
 
 #: Largest orientation change per side inside a Cartesian zone, rad: the quaternions of both
 #: sides stay in one hemisphere of the corner's, so the blend never flips.
@@ -77,6 +77,9 @@ class ZoneUse:
             zone (joint velocities, tool speed and angular speed: the path's own maximum
             feasible speed there), m/s; the time law is slower only where an acceleration,
             torque or jerk limit asks for it.
+        max_distance: The executed tool's largest distance from the corner point in the zone,
+            m, by forward kinematics of the timed joints (at most ``radius`` plus the IK's
+            ``g_p`` for a Cartesian zone; ``radius`` is this for a joint zone).
     """
 
     move: int
@@ -91,6 +94,7 @@ class ZoneUse:
     point: tuple[float, float, float] = (math.nan, math.nan, math.nan)
     corner_speed: float = math.nan
     speed_limit: float = math.nan
+    max_distance: float = math.nan
 
     @property
     def reduced(self) -> bool:
@@ -123,6 +127,7 @@ class ZoneUse:
             "time_in_zone_s": self.time_in_zone,
             "corner_speed_m_s": None if math.isnan(self.corner_speed) else self.corner_speed,
             "speed_limit_m_s": None if math.isnan(self.speed_limit) else self.speed_limit,
+            "max_distance_mm": None if math.isnan(self.max_distance) else 1e3 * self.max_distance,
             "point_m": list(self.point),
         }
 
@@ -292,35 +297,35 @@ def _fit_joint(robot: Robot, move: Move, zone: Zone, A: JointPath, B: JointPath,
     return ZoneUse(move.index, zone, "joint", dist, reason, (float(da), float(db)))
 
 
-def zone_speeds(robot: Robot, path: JointPath, scaling: Any, limits: Any, u0: float, u1: float,
-                t0: float, t1: float) -> tuple[float, float]:
-    """The tool's smallest speed in a zone and the velocity limits' speed at that point.
+def zone_measures(robot: Robot, path: JointPath, scaling: Any, limits: Any, point: Any,
+                  t0: float, t1: float) -> tuple[float, float, float]:
+    """What the timed motion does in a zone, measured by forward kinematics of its joints.
 
     Args:
         robot: The robot.
         path: The chain's joint path.
         scaling: Its time scaling.
         limits: The limits it was timed under.
-        u0: The zone's start on the chain's parameter; ``u1`` its end.
-        u1: See ``u0``.
+        point: ``(3,)`` the programmed corner point, m.
         t0: When the chain's motion enters the zone (its own time, s); ``t1`` leaves it.
         t1: See ``t0``.
 
     Returns:
-        ``(corner speed, speed limit)``, m/s, at the time of the smallest tool speed in the
-        zone (129 samples): the speed limit is ``|p'| min(v_j / |q'_j|, V / |p'|, W / |ω'|)``
-        there.
+        ``(corner speed, speed limit, largest distance)``: the tool's smallest speed in the zone
+        (m/s); the speed the velocity limits alone allow at that sample,
+        ``|p'| min(v_j / |q'_j|, V / |p'|, W / |ω'|)``; and the tool's largest distance from the
+        corner point (m), over samples at most 1 ms apart (at least 257).
     """
     from armtraj.robot.kinematics import tool_velocity_acceleration
 
-    t = np.linspace(t0, t1, 129)
+    t = np.linspace(t0, t1, max(257, math.ceil((t1 - t0) / 1e-3) + 1))
     sc = scaling.evaluate(t)
     s = np.clip(sc.s, 0.0, path.s_end)
     ps = path.evaluate(s)
     d1, _ = tool_velocity_acceleration(robot, ps.q, ps.dq, ps.ddq)
     v = np.linalg.norm(d1[:, :3], axis=1) * sc.sd
+    far = float(np.max(np.linalg.norm(_tool(robot, ps.q)[:, :3, 3] - np.asarray(point), axis=1)))
     i = int(np.argmin(v))
-    del u0, u1
     lin, ang = float(np.linalg.norm(d1[i, :3])), float(np.linalg.norm(d1[i, 3:]))
     dq = np.abs(ps.dq[i])
     caps = [math.inf]
@@ -331,4 +336,4 @@ def zone_speeds(robot: Robot, path: JointPath, scaling: Any, limits: Any, u0: fl
         caps.append(float(limits.tool_speed) / lin)
     if ang > 0:
         caps.append(float(limits.tool_angular_speed) / ang)
-    return float(v[i]), lin * min(caps)
+    return float(v[i]), lin * min(caps), far

@@ -645,7 +645,8 @@ def _zone_blocks(plan: Plan) -> list[Any]:
         d = z.as_dict()
         rows.append([
             f"{d['move']} to {d['into_move']}", d["programmed"], z.kind,
-            d["used_radius_mm"], d["time_in_zone_s"] if z.kind != "stop" else "",
+            d["used_radius_mm"], "" if d["max_distance_mm"] is None else d["max_distance_mm"],
+            d["time_in_zone_s"] if z.kind != "stop" else "",
             "" if d["corner_speed_m_s"] is None else d["corner_speed_m_s"],
             "" if d["speed_limit_m_s"] is None else d["speed_limit_m_s"],
             z.reason or "as programmed",
@@ -656,10 +657,13 @@ def _zone_blocks(plan: Plan) -> list[Any]:
         "the used radius of the corner point (a Cartesian corner: along both paths; a "
         "joint-space corner: the largest distance of the blended tool from the point). A zone "
         "larger than half of a neighbouring move is reduced to fit; a corner that cannot blend "
-        "(a reversal, a pure reorientation) is a stop. The corner speed is the tool's smallest "
+        "(a reversal, a pure reorientation) is a stop. The largest distance is the executed "
+        "tool's from the corner point (forward kinematics of the timed joints, 1 ms samples): "
+        "at most the radius plus g_p. The corner speed is the tool's smallest "
         "speed in the zone; the speed limit is what the velocity limits alone allow there "
         "(the time law is slower only where an acceleration or torque limit asks for it).",
-        Table(header=["moves", "programmed", "kind", "used radius [mm]", "time in zone [s]",
+        Table(header=["moves", "programmed", "kind", "used radius [mm]",
+                      "tool's largest distance [mm]", "time in zone [s]",
                       "corner speed [m/s]", "speed limit [m/s]", "note"],
               rows=rows, status=status),
     ]
