@@ -11,10 +11,14 @@ JOBS   ?= 2
 
 # uv installs into the venv (pip brings it): the same releases pip would pick, in ~5 s instead
 # of ~45 s on a 2-core machine (parallel downloads, no per-package resolution round trips).
-# --compile-bytecode writes the .pyc files at install, as pip does: with
-# PYTHONDONTWRITEBYTECODE set (this machine sets it) every process would otherwise compile
-# NumPy, SciPy, Numba and Matplotlib from source at import (1.5 s -> 2.3 s per process).
-INSTALL = $(BIN)/uv pip install -q --compile-bytecode --python $(BIN)/python
+# No --compile-bytecode: it compiles every module of every package, ~35 s of CPU (~25 s of a
+# fresh-clone `make test`), mostly modules no process imports (Ray, mypy, PyArrow, most of
+# SciPy). Instead the processes started here write the .pyc of each module they import, once,
+# at its first import, as Python does by default: PYTHONDONTWRITEBYTECODE (this machine sets
+# it) is not passed on, or every process would compile NumPy, SciPy, Numba and Matplotlib from
+# source at import (1.5 s -> 2.3 s per process).
+unexport PYTHONDONTWRITEBYTECODE
+INSTALL = $(BIN)/uv pip install -q --python $(BIN)/python
 
 # The venv has no pip of its own: the system's pip (any pip >= 22.3) puts uv into it, and uv
 # installs everything else (3 s saved on ensurepip).
