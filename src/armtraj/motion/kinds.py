@@ -112,14 +112,15 @@ def _classic_bounds(
     )
     tool_set = any(math.isfinite(float(getattr(limits, name)))
                    for _sl, vname, aname in tool for name in (vname, aname))
-    ps = path.evaluate(_bound_samples(path, tool_set))
+    s_b = _bound_samples(path, tool_set)
+    ps = path.evaluate(s_b)
     dof = ps.q.shape[1]
     jv = np.minimum(np.asarray(limits.joint_velocity), -np.asarray(limits.joint_velocity_min))
     ja = np.minimum(
         np.asarray(limits.joint_acceleration), -np.asarray(limits.joint_acceleration_min)
     )
     rows: list[tuple[float, float, float, float]] = []  # (m1, m2, velocity limit, accel limit)
-    peaks = _peaks_of(ps, path.s_end)
+    peaks = _peaks_of(ps, path.s_end, s_b)
     m1j, m2j, _ = peaks
     for j in range(dof):
         rows.append((float(m1j[j]), float(m2j[j]), float(jv[j]), float(ja[j])))
@@ -129,9 +130,11 @@ def _classic_bounds(
         d1, d2 = tool_velocity_acceleration(robot, ps.q, ps.dq, ps.ddq)
         half = 0.5 * path.s_end / max(ps.q.shape[0] - 1, 1)
         for sl, vname, aname in tool:
-            m2 = float(np.max(np.linalg.norm(d2[:, sl], axis=1)))
+            n1, n2 = (np.linalg.norm(d[:, sl], axis=1) for d in (d1, d2))
+            m2 = float(np.max(n2))
             # between samples the rate's norm moves by at most half a step times m2
-            m1 = float(np.max(np.linalg.norm(d1[:, sl], axis=1))) + half * m2
+            m1 = (float(np.max(n1)) + half * m2 if _uniform(s_b)
+                  else float(np.max(_between(n1[:, None], n2[:, None], s_b))))
             rows.append((m1, m2, float(getattr(limits, vname)), float(getattr(limits, aname))))
     elif robot is None:
         for _sl, vname, aname in tool:
@@ -274,10 +277,48 @@ def _bound_samples(path: JointPath, tool: bool) -> FloatArray:
 
     if isinstance(path, JointLine) and not tool:
         return np.zeros(1)
-    return np.linspace(0.0, path.s_end, CLASSIC_SAMPLES)
+    uniform = np.linspace(0.0, path.s_end, CLASSIC_SAMPLES)
+    knots = _chain_knots(path)
+    if knots is None:
+        return uniform
+    # a chain of blended moves: its zones are short and curve fast, so every stretch between
+    # two of its knots gets 9 samples of its own besides the uniform ones
+    k = np.unique(np.concatenate([[0.0], np.asarray(knots, dtype=float), [path.s_end]]))
+    k = k[(k >= 0.0) & (k <= path.s_end)]
+    inner = (k[:-1, None] + np.diff(k)[:, None] * np.linspace(0.0, 1.0, 9)[None, :]).ravel()
+    return np.unique(np.concatenate([uniform, inner]))
 
 
-def _peaks_of(ps: Any, s_end: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+def _chain_knots(path: JointPath) -> Any:
+    """The knots of a chain of blended moves (``None`` for another path)."""
+    from armtraj.path.blend import BlendedCartesianPath, BlendedJointPath
+
+    if isinstance(path, BlendedJointPath) or isinstance(getattr(path, "cartesian", None),
+                                                        BlendedCartesianPath):
+        return getattr(path, "s_knots", None)
+    return None
+
+
+def _uniform(s: FloatArray) -> bool:
+    """Whether the samples are one, or evenly spaced from 0 (the classic bounds' default)."""
+    return s.size < 2 or bool(np.allclose(np.diff(s), s[-1] / (s.size - 1), rtol=1e-9,
+                                          atol=0.0))
+
+
+def _between(f: FloatArray, df: FloatArray, s: FloatArray) -> FloatArray:
+    """Per column, bounds of ``|f|`` between samples ``s`` (N,), ``(N - 1, m)``.
+
+    Over each interval: the larger end value plus half its length times the larger end value
+    of ``|df|`` (the next derivative, taken as sampled).
+    """
+    h = np.diff(s)[:, None]
+    fa = np.maximum(np.abs(f[:-1]), np.abs(f[1:]))
+    da = np.maximum(np.abs(df[:-1]), np.abs(df[1:]))
+    return fa + 0.5 * h * da
+
+
+def _peaks_of(ps: Any, s_end: float, s: FloatArray | None = None
+              ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """``(dof,)`` bounds on ``|q'|``, ``|q''|``, ``|q'''|`` over the path from samples ``ps``.
 
     Between two samples ``h`` apart a derivative differs from the nearer sample's value by at
@@ -288,6 +329,10 @@ def _peaks_of(ps: Any, s_end: float) -> tuple[FloatArray, FloatArray, FloatArray
     """
     m1, m2, m3 = (np.max(np.abs(d), axis=0) for d in (ps.dq, ps.ddq, ps.dddq))
     n = ps.dq.shape[0]
+    if s is not None and not _uniform(s):  # a chain's samples: interval by interval
+        b2 = _between(ps.ddq, ps.dddq, s)
+        b1 = np.maximum(np.abs(ps.dq[:-1]), np.abs(ps.dq[1:])) + 0.5 * np.diff(s)[:, None] * b2
+        return np.max(b1, axis=0), np.maximum(m2, np.max(b2, axis=0)), m3
     if n > 1:
         half = 0.5 * s_end / (n - 1)
         m2 = m2 + half * m3
@@ -297,7 +342,8 @@ def _peaks_of(ps: Any, s_end: float) -> tuple[FloatArray, FloatArray, FloatArray
 
 def _path_peaks(path: JointPath) -> tuple[FloatArray, FloatArray, FloatArray]:
     """``(dof,)`` peaks of ``|q'|``, ``|q''|``, ``|q'''|`` (see :func:`_bound_samples`)."""
-    return _peaks_of(path.evaluate(_bound_samples(path, False)), path.s_end)
+    s = _bound_samples(path, False)
+    return _peaks_of(path.evaluate(s), path.s_end, s)
 
 
 def _jerk_bounds(limits: Limits) -> FloatArray:

@@ -40,7 +40,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from armtraj._typing import FloatArray, frozen
-from armtraj.errors import ArmtrajError
+from armtraj.errors import ArmtrajError, JointLimitError, UnreachableError
 from armtraj.motion.kinds import (
     CLASSIC_SAMPLES,
     Circ,
@@ -383,6 +383,14 @@ class _Piece:
     first_length: float
 
 
+class _ZoneFailure(Exception):
+    """The IK along a run failed inside zone ``zone`` (its index in the run), saying ``why``."""
+
+    def __init__(self, zone: int, why: str) -> None:
+        super().__init__(why)
+        self.zone, self.why = zone, why
+
+
 def _cartesian_piece(program: Program, moves: list[Move], run: list[Any],
                      radii: list[float], q: FloatArray) -> _Piece:
     """One IK path along a run of Cartesian moves joined by zones (errors name the move)."""
@@ -402,6 +410,11 @@ def _cartesian_piece(program: Program, moves: list[Move], run: list[Any],
         s_fail = exc.details.get("s")
         at = first
         if isinstance(s_fail, float):
+            part = int(chain.part(np.array([s_fail]))[0])
+            if part % 2 == 1 and not isinstance(exc, UnreachableError | JointLimitError):
+                # the moves were fine on their own up to here: the zone is what the IK cannot
+                # follow (a very short zone next to a fast turn, a singularity it grazes)
+                raise _ZoneFailure(part // 2, exc.message.split(": ", 1)[-1]) from None
             at = moves[int(np.clip(np.searchsorted(chain.breaks[1::2], s_fail), 0,
                                    len(moves) - 1))]
         raise _reraise(exc, at) from None
@@ -438,12 +451,21 @@ def _chain_pieces(program: Program, moves: list[Move], q: FloatArray
                     break
                 run.append(B)
                 j += 1
-            if j == k:
+            pc = None
+            while j > k:  # a zone the IK cannot follow becomes a stop, and the run ends there
+                radii = [float(uses[i].radius) for i in range(k, j)]  # type: ignore[union-attr]
+                try:
+                    pc = _cartesian_piece(program, moves[k:j + 1], run, radii, q)
+                    break
+                except _ZoneFailure as bad:
+                    i = k + bad.zone
+                    uses[i] = replace(uses[i], kind="stop", radius=0.0,  # type: ignore[arg-type]
+                                      windows=(0.0, 0.0), reason=f"stop: {bad.why}")
+                    j, run = i, run[:bad.zone + 1]
+            if pc is None:
                 p = _move_path(robot, m, q, program.g_p)
                 pc = _Piece([m], p, [p.s_end], [], p.s_end, p.s_end)
             else:
-                radii = [float(uses[i].radius) for i in range(k, j)]  # type: ignore[union-attr]
-                pc = _cartesian_piece(program, moves[k:j + 1], run, radii, q)
                 chain = pc.path.cartesian
                 pc.zones = [(uses[k + i], float(chain.breaks[2 * i + 1]),  # type: ignore[misc]
                              float(chain.breaks[2 * i + 2])) for i in range(j - k)]

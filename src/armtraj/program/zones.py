@@ -260,8 +260,15 @@ def fit_joint_corner(robot: Robot, move: Move, zone: Zone, A: JointPath, B: Join
     """
     q_c = A.evaluate(A.s_end).q[0]
     p_c = _tool(robot, q_c)[:3, 3]
+    point = tuple(float(x) for x in p_c)
+    for path, num in ((A, move.number), (B, move.number + 1)):
+        cart = getattr(path, "cartesian", None)
+        if cart is not None and cart.is_reorientation:
+            return ZoneUse(move.index, zone, "stop", 0.0, f"stop: move {num} is a pure "
+                           "reorientation (no path to blend along)",
+                           point=point)  # type: ignore[arg-type]
     use = _fit_joint(robot, move, zone, A, B, cap_a, cap_b, p_c)
-    return replace(use, point=tuple(float(x) for x in p_c))  # type: ignore[arg-type]
+    return replace(use, point=point)  # type: ignore[arg-type]
 
 
 def _fit_joint(robot: Robot, move: Move, zone: Zone, A: JointPath, B: JointPath,
