@@ -510,13 +510,6 @@ def _chain_timing(robot: Robot, path: Any, moves: list[Move],
 
     profile = moves[0].profile
     tight = Limits.tightest(m.limits for m in moves)
-    if (profile is not Profile.OPTIMAL or tight.is_set("joint_jerk")
-            or all(_same_limits(m.limits, moves[0].limits) for m in moves[1:])):
-        scaling, result = time_law(robot, path, tight, profile)
-        return scaling, result, tight
-    from armtraj.timing.piecewise import piecewise_constraints
-    from armtraj.timing.topp import solve_time_optimal
-
     breaks, stretch = [0.0], []
     for i, m in enumerate(moves):
         stretch.append(m.limits)
@@ -525,6 +518,29 @@ def _chain_timing(robot: Robot, path: Any, moves: list[Move],
             breaks += [u0, u1]
             stretch.append(Limits.tightest((m.limits, moves[i + 1].limits)))
     breaks.append(float(path.s_end))
+    from armtraj.timing.topp import solve_time_optimal
+
+    if profile is Profile.TRAPEZOID and not tight.is_set("joint_jerk"):
+        # the industrial trapezoid through the zones: each stretch's own classic bounds on ṡ
+        # and s̈ (which keep its limits), the fastest trapezoid under them: ramps, cruises,
+        # slows only where a stretch asks for it (one law over the chain would run the whole
+        # chain at its slowest corner's speed)
+        from armtraj.path.blend import PathWindow
+        from armtraj.timing.piecewise import path_bound_constraints
+
+        b = np.asarray(breaks)
+        keep = [k for k in range(len(stretch)) if b[k + 1] > b[k]]
+        bounds = [classic_bounds(robot, PathWindow(path, b[k], b[k + 1]), stretch[k])
+                  for k in keep]
+        cset = path_bound_constraints(np.concatenate([b[keep], [b[-1]]]), bounds, tight)
+        res = solve_time_optimal(robot, path, tight, constraints=cset)
+        return res.scaling, None, tight
+    if (profile is not Profile.OPTIMAL or tight.is_set("joint_jerk")
+            or all(_same_limits(m.limits, moves[0].limits) for m in moves[1:])):
+        scaling, result = time_law(robot, path, tight, profile)
+        return scaling, result, tight
+    from armtraj.timing.piecewise import piecewise_constraints
+
     cset = piecewise_constraints(robot, breaks, stretch)
     result = solve_time_optimal(robot, path, cset.limits, constraints=cset)
     return result.scaling, result, cset.limits

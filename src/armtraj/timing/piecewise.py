@@ -36,7 +36,14 @@ from armtraj.timing.constraints import (
 if TYPE_CHECKING:  # pragma: no cover
     from armtraj.robot.model import Robot
 
-__all__ = ["UNSET_BOUND", "PiecewiseConstraint", "piecewise_constraints"]
+__all__ = [
+    "UNSET_BOUND",
+    "PathAccelerationBound",
+    "PathSpeedBound",
+    "PiecewiseConstraint",
+    "path_bound_constraints",
+    "piecewise_constraints",
+]
 
 #: How far above the largest finite bound a stretch's unset bound is put (module docstring).
 UNSET_BOUND = 1e12
@@ -194,3 +201,87 @@ def piecewise_constraints(robot: Robot | None, breaks: Sequence[float],
     offsets.setflags(write=False)
     return ConstraintSet(env, cons, tuple(n for c in cons for n in c.names), offsets,
                          tuple(needs), None, any(c.needs for c in cons))
+
+
+class PathSpeedBound(StageConstraint):
+    """``ṡ <= V``: a bound on the path's own speed (one row ``0 u + x <= V²``).
+
+    Args:
+        limit: ``V``, (unit of s)/s, > 0 (``inf``: a bound that never binds).
+    """
+
+    names = ("path_speed",)
+
+    def __init__(self, limit: float) -> None:
+        self.limit = float(limit) if np.isfinite(limit) else UNSET_BOUND
+
+    @property
+    def velocity_type(self) -> bool:
+        """True: the row bounds x alone."""
+        return True
+
+    def rows(self, ps: PathSamples, ctx: RowContext) -> StageRows:
+        """``0 u + x <= V²`` at every point."""
+        k = ps.s.size
+        lin = np.zeros((k, 1, 4))
+        lin[:, 0, 1] = 1.0
+        lin[:, 0, 2] = self.limit ** 2
+        return StageRows(lin, np.zeros(1, np.int64), np.zeros((k, 0, 4)), np.zeros(0, np.int64))
+
+    def ratio(self, ps: PathSamples, x: FloatArray, u: FloatArray) -> FloatArray:
+        """``ṡ / V``."""
+        return (np.sqrt(np.maximum(x, 0.0)) / self.limit)[:, None]
+
+
+class PathAccelerationBound(StageConstraint):
+    """``|s̈| <= A``: a bound on the path's own acceleration (rows ``±u <= A``).
+
+    Args:
+        limit: ``A``, (unit of s)/s², > 0.
+    """
+
+    names = ("path_acceleration",)
+
+    def __init__(self, limit: float) -> None:
+        self.limit = float(limit) if np.isfinite(limit) else UNSET_BOUND
+
+    def rows(self, ps: PathSamples, ctx: RowContext) -> StageRows:
+        """``u <= A`` and ``-u <= A`` at every point."""
+        k = ps.s.size
+        lin = np.zeros((k, 2, 4))
+        lin[:, 0, 0], lin[:, 1, 0] = 1.0, -1.0
+        lin[:, :, 2] = self.limit
+        return StageRows(lin, np.zeros(2, np.int64), np.zeros((k, 0, 4)), np.zeros(0, np.int64))
+
+    def ratio(self, ps: PathSamples, x: FloatArray, u: FloatArray) -> FloatArray:
+        """``|s̈| / A``."""
+        return (np.abs(u) / self.limit)[:, None]
+
+
+def path_bound_constraints(breaks: Sequence[float], bounds: Sequence[tuple[float, float]],
+                           limits: Limits) -> ConstraintSet:
+    """The constraint set of bounds ``(V, A)`` on ṡ and |s̈| per stretch of the path.
+
+    The time-optimal scaling under it is the trapezoid (ramps at ``A``, cruise at ``V``) that
+    each stretch's own bounds allow: what a classic trapezoid law does through the zones of a
+    chain, slowing only where a stretch's bounds ask for it.
+
+    Args:
+        breaks: ``(m + 1,)`` increasing s from 0 to the path's end.
+        bounds: ``m`` pairs ``(V, A)``, ``A`` finite and > 0.
+        limits: The limits the bounds come from (the set's ``limits``, for the solver's
+            messages).
+
+    Raises:
+        ArmtrajError: The counts do not match.
+    """
+    if len(bounds) < 1 or len(breaks) != len(bounds) + 1:
+        raise ArmtrajError(f"path bounds: {len(breaks)} breaks for {len(bounds)} stretches "
+                           "(need one more break than stretches)", field="breaks")
+    b = np.asarray(breaks, dtype=float)
+    cons = (PiecewiseConstraint(b, [PathSpeedBound(v) for v, _a in bounds]),
+            PiecewiseConstraint(b, [PathAccelerationBound(a) for _v, a in bounds]))
+    offsets = np.cumsum([0] + [len(c.names) for c in cons])
+    offsets.setflags(write=False)
+    return ConstraintSet(limits, cons, tuple(n for c in cons for n in c.names), offsets, (),
+                         None, False)
