@@ -463,3 +463,23 @@ def test_zone_kernel_equals_its_numpy_reference(chain):
         u = np.linspace(0.0, z.length, 257)
         for a, b in zip(z.evaluate(u), z.evaluate_reference(u), strict=True):
             assert np.abs(a - b).max() <= 1e-12 * max(1.0, np.abs(b).max())
+
+
+HARD = __import__("yaml").safe_load(
+    (Path(__file__).parent / "data" / "zones_hard_cases.yaml").read_text())
+
+
+@pytest.mark.parametrize("case", HARD, ids=[c["name"] for c in HARD])
+def test_hard_zone_cases(case):
+    """Cases that once failed, exceeded a limit or took minutes: they plan, pass the dense
+    check, and each zone becomes what it should; a chain is never slower than 1.5 times the
+    same moves with stops."""
+    import re
+
+    plan = plan_program(parse_program(case["program"], source=case["name"]))
+    assert [z.kind for z in plan.zones] == case["kinds"]
+    for pm, rep in zip(plan.moves, plan.check(), strict=True):
+        assert rep.ok, f"{pm.move.label}\n{rep.summary()}"
+    if plan.program.profile.value in ("optimal", "trapezoid"):
+        stops = plan_program(parse_program(re.sub(r"\n *blend.*", "", case["program"])))
+        assert plan.duration <= 1.5 * stops.duration
