@@ -487,14 +487,6 @@ def _cartesian_of(move: Move, T0: FloatArray) -> Any:
         raise _reraise(exc, move) from None
 
 
-def _same_limits(a: Any, b: Any) -> bool:
-    """Whether two :class:`~armtraj.limits.Limits` are equal, bound by bound."""
-    import dataclasses
-
-    return all(np.array_equal(np.asarray(getattr(a, f.name)), np.asarray(getattr(b, f.name)))
-               for f in dataclasses.fields(a))
-
-
 def _chain_timing(robot: Robot, path: Any, moves: list[Move],
                   zone_u: list[tuple[ZoneUse, float, float]]) -> tuple[Any, Any, Any]:
     """Time a chain: ``(scaling, result, limits)``.
@@ -518,6 +510,7 @@ def _chain_timing(robot: Robot, path: Any, moves: list[Move],
             breaks += [u0, u1]
             stretch.append(Limits.tightest((m.limits, moves[i + 1].limits)))
     breaks.append(float(path.s_end))
+    from armtraj.timing.piecewise import limits_equal
     from armtraj.timing.topp import solve_time_optimal
 
     if profile is Profile.TRAPEZOID and not tight.is_set("joint_jerk"):
@@ -536,7 +529,7 @@ def _chain_timing(robot: Robot, path: Any, moves: list[Move],
         res = solve_time_optimal(robot, path, tight, constraints=cset)
         return res.scaling, None, tight
     if (profile is not Profile.OPTIMAL or tight.is_set("joint_jerk")
-            or all(_same_limits(m.limits, moves[0].limits) for m in moves[1:])):
+            or all(limits_equal(m.limits, moves[0].limits) for m in moves[1:])):
         scaling, result = time_law(robot, path, tight, profile)
         return scaling, result, tight
     from armtraj.timing.piecewise import piecewise_constraints

@@ -41,6 +41,7 @@ __all__ = [
     "PathAccelerationBound",
     "PathSpeedBound",
     "PiecewiseConstraint",
+    "limits_equal",
     "path_bound_constraints",
     "piecewise_constraints",
 ]
@@ -65,17 +66,26 @@ class PiecewiseConstraint(StageConstraint):
     Args:
         breaks: ``(m + 1,)`` increasing s: stretch ``i`` is ``[breaks[i], breaks[i + 1])`` (the
             last includes its end; points outside fall in the first or last).
-        parts: ``m`` constraints of one type and one set of checked quantities.
+        parts: The distinct constraints, of one type and one set of checked quantities.
+        which: ``(m,)`` the part of each stretch (default: part ``i`` for stretch ``i``). Rows
+            and ratios are each part's on all the points, kept where its stretches are: a
+            constraint's rows may depend on the whole sample set (the torque's friction rows
+            do), so parts are not evaluated on subsets.
 
     Raises:
         ArmtrajError: The parts differ in type or quantities, or ``breaks`` does not fit.
     """
 
-    def __init__(self, breaks: FloatArray, parts: Sequence[StageConstraint]) -> None:
+    def __init__(self, breaks: FloatArray, parts: Sequence[StageConstraint],
+                 which: Sequence[int] | None = None) -> None:
         b = np.asarray(breaks, dtype=float)
-        if len(parts) < 1 or b.shape != (len(parts) + 1,) or np.any(np.diff(b) < 0):
+        w = np.arange(len(parts)) if which is None else np.asarray(which, dtype=np.int64)
+        if (len(parts) < 1 or b.shape != (w.size + 1,) or np.any(np.diff(b) < 0)
+                or w.min() < 0 or w.max() >= len(parts)):
             raise ArmtrajError("piecewise constraint: breaks must be (m + 1,) increasing for "
-                               f"m = {len(parts)} parts", field="breaks")
+                               f"m = {w.size} stretches, each naming one of {len(parts)} parts",
+                               field="breaks")
+        self.which = w
         first = parts[0]
         for p in parts[1:]:
             if type(p) is not type(first) or p.names != first.names:
@@ -90,8 +100,10 @@ class PiecewiseConstraint(StageConstraint):
         self.friction_reversals = any(p.friction_reversals for p in parts)
 
     def _stretches(self, s: FloatArray) -> list[tuple[int, np.ndarray]]:
-        idx = np.clip(np.searchsorted(self.breaks, s, side="right") - 1, 0, len(self.parts) - 1)
-        return [(int(i), np.flatnonzero(idx == i)) for i in np.unique(idx)]
+        """``(part, points)`` of each part some point's stretch names."""
+        idx = np.clip(np.searchsorted(self.breaks, s, side="right") - 1, 0, self.which.size - 1)
+        part = self.which[idx]
+        return [(int(i), np.flatnonzero(part == i)) for i in np.unique(part)]
 
     @property
     def velocity_type(self) -> bool:
@@ -108,44 +120,43 @@ class PiecewiseConstraint(StageConstraint):
 
     def rows(self, ps: PathSamples, ctx: RowContext) -> StageRows:
         """Each point's rows from the part of its stretch."""
-        k = ps.s.size
-        got = [(index, self.parts[i].rows(PathSamples.subset(ps, index),
-                                          _subset_ctx(ctx, index, k)))
-               for i, index in self._stretches(ps.s)]
-        if not got:  # no points
-            return self.parts[0].rows(ps, ctx)
+        got = [(index, self.parts[i].rows(ps, ctx)) for i, index in self._stretches(ps.s)]
+        if len(got) == 1:
+            return got[0][1]
         first = got[0][1]
-        lin = np.zeros((k,) + first.lin.shape[1:])
-        ell = np.zeros((k,) + first.ell.shape[1:])
-        for index, r in got:
-            if r.lin.shape[1:] != lin.shape[1:] or r.ell.shape[1:] != ell.shape[1:]:
+        lin, ell = first.lin.copy(), first.ell.copy()
+        for index, r in got[1:]:
+            if r.lin.shape != lin.shape or r.ell.shape != ell.shape:
                 raise ArmtrajError("piecewise constraint: parts give rows of different shapes",
                                    field="parts")  # pragma: no cover - the names agree
-            lin[index] = r.lin
-            ell[index] = r.ell
+            lin[index] = r.lin[index]
+            ell[index] = r.ell[index]
         return StageRows(lin, first.lin_group, ell, first.ell_group)
 
     def ratio(self, ps: PathSamples, x: FloatArray, u: FloatArray) -> FloatArray:
         """Each point's ratios from the part of its stretch."""
         out = np.zeros((ps.s.size, len(self.names)))
         for i, index in self._stretches(ps.s):
-            out[index] = self.parts[i].ratio(PathSamples.subset(ps, index), x[index], u[index])
+            out[index] = self.parts[i].ratio(ps, x, u)[index]
         return out
 
     def ratio_at_rest(self, ps: PathSamples, u: FloatArray) -> FloatArray | None:
         """Each point's ratio at rest from its part (``None`` if no part has one)."""
         out = None
         for i, index in self._stretches(ps.s):
-            r = self.parts[i].ratio_at_rest(PathSamples.subset(ps, index), u[index])
+            r = self.parts[i].ratio_at_rest(ps, u)
             if r is None:
                 continue
             if out is None:
-                out = np.full((ps.s.size, len(self.names)), np.nan)
-            out[index] = r
-        if out is None:
-            return None
-        fill = self.ratio(ps, np.zeros(ps.s.size), u)
-        return np.where(np.isnan(out), fill, out)
+                out = self.ratio(ps, np.zeros(ps.s.size), u)
+            out[index] = r[index]
+        return out
+
+
+def limits_equal(a: Limits, b: Limits) -> bool:
+    """Whether two limits are equal, bound by bound."""
+    return all(np.array_equal(np.asarray(getattr(a, f.name)), np.asarray(getattr(b, f.name)))
+               for f in dataclasses.fields(a))
 
 
 def _filled(items: Sequence[Limits]) -> list[Limits]:
@@ -191,8 +202,17 @@ def piecewise_constraints(robot: Robot | None, breaks: Sequence[float],
         raise ArmtrajError(f"piecewise limits: {len(breaks)} breaks for {len(limits)} "
                            "stretches (need one more break than stretches)", field="breaks")
     env = Limits.tightest(limits)
-    per = [tuple(build_constraints(robot, x, SOLVER_ORDER)) for x in _filled(limits)]
-    cons = tuple(PiecewiseConstraint(np.asarray(breaks, dtype=float), list(group))
+    filled = _filled(limits)
+    distinct: list[Limits] = []
+    which = []
+    for x in filled:  # stretches of equal limits share one constraint (usually a few differ)
+        k = next((i for i, d in enumerate(distinct) if limits_equal(d, x)), None)
+        if k is None:
+            distinct.append(x)
+            k = len(distinct) - 1
+        which.append(k)
+    per = [tuple(build_constraints(robot, x, SOLVER_ORDER)) for x in distinct]
+    cons = tuple(PiecewiseConstraint(np.asarray(breaks, dtype=float), list(group), which)
                  for group in zip(*per, strict=True))
     needs: list[str] = []
     for c in cons:
@@ -279,8 +299,10 @@ def path_bound_constraints(breaks: Sequence[float], bounds: Sequence[tuple[float
         raise ArmtrajError(f"path bounds: {len(breaks)} breaks for {len(bounds)} stretches "
                            "(need one more break than stretches)", field="breaks")
     b = np.asarray(breaks, dtype=float)
-    cons = (PiecewiseConstraint(b, [PathSpeedBound(v) for v, _a in bounds]),
-            PiecewiseConstraint(b, [PathAccelerationBound(a) for _v, a in bounds]))
+    pairs = sorted(set(bounds))
+    which = [pairs.index(x) for x in bounds]
+    cons = (PiecewiseConstraint(b, [PathSpeedBound(v) for v, _a in pairs], which),
+            PiecewiseConstraint(b, [PathAccelerationBound(a) for _v, a in pairs], which))
     offsets = np.cumsum([0] + [len(c.names) for c in cons])
     offsets.setflags(write=False)
     return ConstraintSet(limits, cons, tuple(n for c in cons for n in c.names), offsets, (),
