@@ -95,3 +95,18 @@
       - lin: {xyz: [0.5725, -0.0072, 0.0374]}
         blend: 0.0005
       - lin: {xyz: [0.5725, -0.0072, 0.0374], rpy_deg: [0, 77.20, 0]}
+- name: ur5_torque_limits_and_per_move_speed
+  why: "the UR5 with its torque limits and a slower CIRC in a chain: the piecewise torque rows depend on the whole sample set"
+  kinds: [joint, cartesian]
+  program: |
+    robot: ur5
+    limits: {joint_velocity: 1.5, joint_acceleration: 4.0, tool_speed: 0.8, tool_acceleration: 4.0}
+    start: {joints_deg: [0, -90, 90, -90, -90, 0]}
+    profile: optimal
+    moves:
+      - ptp: {xyz: [-0.3884, -0.2143, 0.4357]}
+        blend: z20
+      - circ: {via: {xyz: [-0.5357, -0.1495, 0.5163]}, to: {xyz: [-0.5092, 0.028, 0.5295]}}
+        speed: 0.40
+        blend: z100
+      - lin: {xyz: [-0.5951, 0.0129, 0.3497]}
