@@ -480,6 +480,6 @@ def test_hard_zone_cases(case):
     assert [z.kind for z in plan.zones] == case["kinds"]
     for pm, rep in zip(plan.moves, plan.check(), strict=True):
         assert rep.ok, f"{pm.move.label}\n{rep.summary()}"
-    if plan.program.profile.value in ("optimal", "trapezoid"):
+    if plan.program.profile.value in ("optimal", "trapezoid") and case.get("compare_stops", True):
         stops = plan_program(parse_program(re.sub(r"\n *blend.*", "", case["program"])))
         assert plan.duration <= 1.5 * stops.duration

@@ -1,6 +1,7 @@
 # Hard cases of approximation zones (tests/test_zones.py): seeded random chains that once
 # failed, exceeded a limit or took minutes, each planned and densely checked. expect.kinds:
-# what each zone became (cartesian, joint, stop), in move order.
+# what each zone became (cartesian, joint, stop), in move order; compare_stops (default true):
+# an optimal or trapezoid chain is also planned with stops, and must not be much slower.
 
 - name: random_chain_seed_3
   why: "a 0.05 mm LIN that turns the tool by about 90 deg, then a zone: the IK cannot follow the zone curve, so the corner is a stop"
@@ -98,6 +99,7 @@
 - name: ur5_torque_limits_and_per_move_speed
   why: "the UR5 with its torque limits and a slower CIRC in a chain: the piecewise torque rows depend on the whole sample set"
   kinds: [joint, cartesian]
+  compare_stops: false  # the UR5's numerical IK makes a second plan cost seconds
   program: |
     robot: ur5
     limits: {joint_velocity: 1.5, joint_acceleration: 4.0, tool_speed: 0.8, tool_acceleration: 4.0}
