@@ -363,6 +363,8 @@ class BlendedCartesianPath(CartesianPath):
         paths: The chain's paths, each starting where the previous ends (within 1e-9 m).
         radii: ``(len(paths) - 1,)`` zone radii, m, each > 0 and at most half of both
             neighbours (the planner reduces them to fit).
+        zones: The zones already built for these paths and radii (reused; ``None`` for any
+            to build).
 
     Attributes:
         paths, zones: The parts.
@@ -374,7 +376,8 @@ class BlendedCartesianPath(CartesianPath):
 
     rate_rtol = CHAIN_RATE_RTOL
 
-    def __init__(self, paths: Sequence[CartesianPath], radii: Sequence[float]) -> None:
+    def __init__(self, paths: Sequence[CartesianPath], radii: Sequence[float],
+                 zones: Sequence[CartesianZone | None] | None = None) -> None:
         if len(paths) < 2 or len(radii) != len(paths) - 1:
             raise ArmtrajError(f"a blended path needs n >= 2 paths and n - 1 radii, got "
                                f"{len(paths)} and {len(radii)}", field="radii")
@@ -394,8 +397,11 @@ class BlendedCartesianPath(CartesianPath):
                 raise ArmtrajError(f"zone {k + 1} radius {rk} m must lie in (0, {cap:.6g}] m "
                                    "(half of its shorter neighbour)", field="radii", value=rk)
         self.paths = tuple(paths)
-        self.zones = tuple(CartesianZone.between(paths[k], paths[k + 1], r[k])
-                           for k in range(len(r)))
+        given = list(zones) if zones is not None else [None] * len(r)
+        self.zones = tuple(
+            z if (z is not None and z.A is paths[k] and z.B is paths[k + 1] and z.r == r[k])
+            else CartesianZone.between(paths[k], paths[k + 1], r[k])
+            for k, z in enumerate(given))
         starts, offsets = [], []
         s = 0.0
         for k, p in enumerate(self.paths):

@@ -392,14 +392,15 @@ class _ZoneFailure(Exception):
 
 
 def _cartesian_piece(program: Program, moves: list[Move], run: list[Any],
-                     radii: list[float], q: FloatArray) -> _Piece:
+                     radii: list[float], q: FloatArray, curves: list[Any] | None = None
+                     ) -> _Piece:
     """One IK path along a run of Cartesian moves joined by zones (errors name the move)."""
     from armtraj.path.blend import BlendedCartesianPath
     from armtraj.path.ik_path import joint_path_from_cartesian
 
     first = moves[0]
     try:
-        chain = BlendedCartesianPath(run, radii)
+        chain = BlendedCartesianPath(run, radii, curves)
     except ArmtrajError as exc:
         raise _reraise(exc, first) from None
     # one IK along the whole run (its zones' ends are knots from the start): with the compiled
@@ -455,12 +456,15 @@ def _chain_pieces(program: Program, moves: list[Move], q: FloatArray
             while j > k:  # a zone the IK cannot follow becomes a stop, and the run ends there
                 radii = [float(uses[i].radius) for i in range(k, j)]  # type: ignore[union-attr]
                 try:
-                    pc = _cartesian_piece(program, moves[k:j + 1], run, radii, q)
+                    curves = [uses[i].curve for i in range(k, j)]  # type: ignore[union-attr]
+                    pc = _cartesian_piece(program, moves[k:j + 1], run, radii, q, curves)
                     break
                 except _ZoneFailure as bad:
                     i = k + bad.zone
-                    uses[i] = replace(uses[i], kind="stop", radius=0.0,  # type: ignore[arg-type]
-                                      windows=(0.0, 0.0), reason=f"stop: {bad.why}")
+                    was = uses[i]
+                    assert was is not None
+                    uses[i] = replace(was, kind="stop", radius=0.0, windows=(0.0, 0.0),
+                                      reason=f"stop: {bad.why}", curve=None)
                     j, run = i, run[:bad.zone + 1]
             if pc is None:
                 p = _move_path(robot, m, q, program.g_p)
@@ -525,7 +529,8 @@ def _chain_timing(robot: Robot, path: Any, moves: list[Move],
         keep = [k for k in range(len(stretch)) if b[k + 1] > b[k]]
         bounds = [classic_bounds(robot, PathWindow(path, b[k], b[k + 1]), stretch[k])
                   for k in keep]
-        cset = path_bound_constraints(np.concatenate([b[keep], [b[-1]]]), bounds, tight)
+        cset = path_bound_constraints(np.concatenate([b[keep], [b[-1]]]).tolist(), bounds,
+                                      tight)
         res = solve_time_optimal(robot, path, tight, constraints=cset)
         return res.scaling, None, tight
     if (profile is not Profile.OPTIMAL or tight.is_set("joint_jerk")

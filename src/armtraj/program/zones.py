@@ -80,6 +80,8 @@ class ZoneUse:
         max_distance: The executed tool's largest distance from the corner point in the zone,
             m, by forward kinematics of the timed joints (at most ``radius`` plus the IK's
             ``g_p`` for a Cartesian zone; ``radius`` is this for a joint zone).
+        curve: A Cartesian zone's :class:`~armtraj.path.blend.CartesianZone` (``None`` for
+            the others).
     """
 
     move: int
@@ -95,6 +97,7 @@ class ZoneUse:
     corner_speed: float = math.nan
     speed_limit: float = math.nan
     max_distance: float = math.nan
+    curve: Any = field(default=None, repr=False, compare=False)
 
     @property
     def reduced(self) -> bool:
@@ -186,13 +189,14 @@ def _fit_cartesian(move: Move, zone: Zone, A: Any, B: Any, nxt: int) -> ZoneUse:
                        "blend (m)")
     reason = f"reduced to {_mm(r)}: {why}" if why else ""
     try:
-        CartesianZone.between(A, B, r)
+        curve = CartesianZone.between(A, B, r)
     except ArmtrajError as exc:
         if exc.details.get("reason") == "reversal":
             return ZoneUse(move.index, zone, "stop", 0.0,
                            f"stop: the path turns back at the end of move {move.number}")
         raise
-    return ZoneUse(move.index, zone, "cartesian", float(r), reason, (float(r), float(r)))
+    return ZoneUse(move.index, zone, "cartesian", float(r), reason, (float(r), float(r)),
+                   curve=curve)
 
 
 def _tool(robot: Robot, q: FloatArray) -> FloatArray:
