@@ -41,8 +41,8 @@ def test_examples_cover_every_move_kind_and_form():
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
-def test_example_plans_and_passes_the_dense_check(path, capsys):
-    assert main(["check", str(path)]) == 0, capsys.readouterr().err
+def test_example_plans_and_passes_the_dense_check(path):
+    # (the `armtraj check` command of every example: test_example_runs_plan_check_and_simulate)
     plan = plan_program(read_program(path))
     for k, (pm, rep) in enumerate(zip(plan.moves, plan.check(), strict=True)):
         assert rep.ok, f"{pm.move.label}\n{rep.summary()}"
