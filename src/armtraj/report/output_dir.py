@@ -199,15 +199,21 @@ class OutputDir:
                 replace a file armtraj did not write.
         """
         parent = self.dest if self.mode is WriteMode.MERGE else self.dest.parent
+        # The temporary folder is made and removed with the signals held back: a signal the
+        # CLI turns into an exception must not land between its creation and the cleanup's
+        # reach, nor halfway through its removal (it is delivered right after).
+        tmp: Path | None = None
         try:
-            parent.mkdir(parents=True, exist_ok=True)
-            tmp = Path(tempfile.mkdtemp(prefix=f".{self.dest.name}.armtraj-tmp-", dir=parent))
-        except OSError as exc:
-            raise OutputError(
-                f"output: cannot create a folder in {parent}: {exc.strerror or exc}",
-                path=str(self.dest),
-            ) from None
-        try:
+            try:
+                with _signals_blocked():
+                    parent.mkdir(parents=True, exist_ok=True)
+                    tmp = Path(tempfile.mkdtemp(prefix=f".{self.dest.name}.armtraj-tmp-",
+                                                dir=parent))
+            except OSError as exc:
+                raise OutputError(
+                    f"output: cannot create a folder in {parent}: {exc.strerror or exc}",
+                    path=str(self.dest),
+                ) from None
             yield tmp
             entries = sorted(e.name for e in tmp.iterdir() if e.name != MARKER)
             if self.mode is WriteMode.MERGE:
@@ -215,8 +221,9 @@ class OutputDir:
             with _signals_blocked():
                 self._commit(tmp, entries)
         finally:
-            if tmp.exists():
-                shutil.rmtree(tmp, ignore_errors=True)
+            with _signals_blocked():
+                if tmp is not None and tmp.exists():
+                    shutil.rmtree(tmp, ignore_errors=True)
 
     def _commit(self, tmp: Path, entries: list[str]) -> None:
         parent = self.dest.parent
