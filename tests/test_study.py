@@ -193,9 +193,11 @@ def test_an_interrupted_study_resumes_running_only_the_missing_cases(tmp_path):
         ("vary:\n  payload.mass: {uniform: [5, 1]}\n", "low <= high"),
         ("draws: 20000000\nvary:\n  payload.mass: {uniform: [0, 5]}\n",
          "20,000,000 cases, more than the 10,000,000"),
+        ("simulate: {controller: pid}\nvary:\n  simulate.gains.kx: [1.0]\n",
+         "controller pid takes the gains kp, ki, kd"),
     ],
     ids=["unknown-field", "suggestion", "index", "sim-field", "empty-grid", "type-mismatch",
-         "bad-range", "too-many-cases"],
+         "bad-range", "too-many-cases", "unknown-gain"],
 )
 def test_bad_input_is_one_error_line_exit_2_and_nothing_written(tmp_path, capsys, body,
                                                                  expected):
@@ -242,3 +244,35 @@ def test_the_example_study_reads_and_a_reduced_case_of_it_runs(tmp_path):
         r = run_study(one, tmp_path / path.stem, backend=PoolBackend(1), progress=False,
                       report=False)
         assert r.counts["ok"] == 1, r.table.column("error_message").to_pylist()
+
+
+# ---------------------------------------------------------------------------- controller gains
+def test_a_varied_gain_is_the_controllers_gain_and_bad_gains_are_refused(tmp_path, capsys):
+    """simulate.gains.<name> reaches the controller as its own gain (the others keep the
+    bandwidth's tuning); the CLI's --gain refuses a malformed or unknown gain in one line."""
+    import numpy as np
+
+    from armtraj.program.simulate import controller_by_name, controller_gain_names
+    from armtraj.robot import load_robot
+    from armtraj.study.spec import sim_options
+
+    assert controller_gain_names("pid") == ("kp", "ki", "kd")
+    study = read_study(_study(tmp_path, "simulate: {controller: pd_gravity}\nvary:\n"
+                              "  simulate.gains.kp: [200.0, 2000.0]\n"))
+    cases = list(study.cases())
+    assert [c.simulate["gains"] for c in cases] == [{"kp": 200.0}, {"kp": 2000.0}]
+    opts = sim_options(cases[1].simulate, cases[1].seed)
+    robot = load_robot("puma560")
+    tuned = controller_by_name("pd_gravity", robot)
+    given = controller_by_name("pd_gravity", robot, gains=opts.gains)
+    np.testing.assert_array_equal(given.kp, np.full(6, 2000.0))
+    np.testing.assert_array_equal(given.kd, tuned.kd)
+    prog = str(Path(__file__).resolve().parents[1] / "examples" / "paper_table1.yaml")
+    for gain, words in (("kp", "expected NAME=VALUE"), ("kx=3", "takes the gains kp, ki, kd"),
+                        ("kp=-1", "a number > 0")):
+        out = tmp_path / f"sim_{len(words)}"
+        assert main(["simulate", prog, "--controller", "pid", "--gain", gain,
+                     "-o", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("error: ") and err.count("\n") == 1 and words in err, err
+        assert not out.exists()

@@ -331,6 +331,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         tool_force_time=args.force_time,
         hold_time=args.hold_time,
         settle_time=args.settle_time,
+        gains=_gains(args.gain),
     )
     validate_options(options)
     out, budget, outputs = _setup(args, "simulate")
@@ -573,6 +574,24 @@ def _file_outputs(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _gains(items: Sequence[str] | None) -> dict[str, Any] | None:
+    """``--gain kp=400`` / ``--gain kd=40,40,40,10,10,10`` as a mapping (``None``: none)."""
+    if not items:
+        return None
+    out: dict[str, Any] = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        try:
+            nums = [float(x) for x in value.split(",")] if sep and value else []
+        except ValueError:
+            nums = []
+        if not name.strip() or not nums:
+            raise ArmtrajError(f"--gain {item}: expected NAME=VALUE or NAME=V1,V2,... (one per "
+                               "joint), e.g. --gain kp=400", field="gain", value=item)
+        out[name.strip()] = nums[0] if len(nums) == 1 else nums
+    return out
+
+
 def _simulate_defaults() -> dict[str, Any]:
     from armtraj.sim.simulate import (
         SCENARIO_BANDWIDTH_HZ,
@@ -665,6 +684,13 @@ def _parser() -> _Parser:
     ss.add_argument(
         "--interpolation", default="cubic", metavar="KIND",
         help="servo reference from the setpoints: exact, cubic or quintic",
+    )
+    ss.add_argument(
+        "--gain", action="append", default=None, metavar="NAME=VALUE",
+        help="an explicit controller gain, by the controller's own name (pid: kp, ki, kd; "
+        "pd_gravity, computed_torque: kp, kd; adaptive: lam, kd, gamma; sliding_mode: lam, kd, "
+        "switching_gain, boundary_layer), one number or one per joint (kd=40,40,40,10,10,10); "
+        "repeatable; replaces the bandwidth's tuning of that gain",
     )
     ss.add_argument(
         "--bandwidth", type=_positive_float, default=None, metavar="HZ",

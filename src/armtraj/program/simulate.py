@@ -17,7 +17,7 @@ from __future__ import annotations
 import difflib
 import logging
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -87,12 +87,33 @@ def controller_bandwidth(name: str, bandwidth_hz: float) -> float:
     return equivalent_pid_bandwidth(bandwidth_hz) if name == "pid" else float(bandwidth_hz)
 
 
+def controller_gain_names(name: str) -> tuple[str, ...]:
+    """The gains a controller takes by name: its constructor's arguments before the options.
+
+    ``("kp", "ki", "kd")`` for the PID, ``("kp", "kd")`` for PD + gravity and computed torque,
+    ``("lam", "kd", "gamma")`` for the adaptive controller, and so on (each a number for every
+    joint or a per-joint list; see the controller's documentation).
+
+    Raises:
+        ArmtrajError: Unknown controller.
+    """
+    import inspect
+
+    classes = _controller_classes()
+    if name not in classes:
+        controller_by_name(name, None)  # type: ignore[arg-type]  # raises, naming the known
+    params = inspect.signature(classes[name]).parameters.values()
+    return tuple(p.name for p in params if p.kind is p.POSITIONAL_OR_KEYWORD
+                 and p.name not in ("self", "robot", "torque_limit"))
+
+
 def controller_by_name(
     name: str,
     robot: Robot,
     *,
     bandwidth_hz: float | None = None,
     q_tune: ArrayLike | None = None,
+    gains: Mapping[str, Any] | None = None,
 ) -> Any:
     """A controller of :mod:`armtraj.control` built on the nominal robot with its default tuning.
 
@@ -103,9 +124,12 @@ def controller_by_name(
             crossover matching here, see :func:`controller_bandwidth`).
         q_tune: ``(dof,)`` configuration at which gains that depend on the inertia are tuned,
             rad (default: the controller's own); ignored by controllers without such gains.
+        gains: Explicit gains by name (:func:`controller_gain_names`), each a number or a
+            per-joint list; they replace the bandwidth's tuning of those gains.
 
     Raises:
-        ArmtrajError: Unknown name (the message lists the known ones and suggests the nearest).
+        ArmtrajError: Unknown name (the message lists the known ones and suggests the nearest),
+            or a gain the controller does not take.
     """
     import inspect
 
@@ -121,6 +145,9 @@ def controller_by_name(
         )
     cls = classes[name]
     kwargs: dict[str, Any] = {} if bandwidth_hz is None else {"bandwidth_hz": bandwidth_hz}
+    if gains:
+        _check_gains(name, gains)
+        kwargs.update({k: np.asarray(v, dtype=float) for k, v in gains.items()})
     if q_tune is not None and "q_tune" in inspect.signature(cls).parameters:
         kwargs["q_tune"] = q_tune
     controller = cls(robot, **kwargs)
@@ -155,6 +182,9 @@ class SimulationOptions:
             (default :data:`~armtraj.sim.simulate.SCENARIO_HOLD_TIME_S`).
         settle_time: Time simulated after the end of the motion, s (default
             :data:`~armtraj.sim.simulate.SCENARIO_SETTLE_TIME_S`).
+        gains: Explicit controller gains by name (:func:`controller_gain_names`: ``kp``,
+            ``ki``, ``kd`` for the PID, ...), each a number or a per-joint list; they replace
+            the bandwidth's tuning of those gains (``None``: the bandwidth tunes all).
     """
 
     controller: str
@@ -170,6 +200,7 @@ class SimulationOptions:
     tool_force_time: float = 0.0
     hold_time: float = SCENARIO_HOLD_TIME_S
     settle_time: float = SCENARIO_SETTLE_TIME_S
+    gains: Mapping[str, Any] | None = None
 
     @property
     def bandwidth(self) -> float:
@@ -193,6 +224,8 @@ class SimulationOptions:
             "controller_bandwidth_hz": controller_bandwidth(self.controller, self.bandwidth),
             "hold_time_s": self.hold_time,
             "settle_time_s": self.settle_time,
+            "gains": None if not self.gains else {
+                k: (np.asarray(v, dtype=float).tolist()) for k, v in self.gains.items()},
         }
 
 
@@ -210,6 +243,21 @@ def _interpolation(name: str) -> Any:
         ) from None
 
 
+def _check_gains(controller: str, gains: Mapping[str, Any]) -> None:
+    """Refuse a gain the controller does not take, or one that is not finite and > 0."""
+    known = controller_gain_names(controller)
+    for k, v in gains.items():
+        if k not in known:
+            raise ArmtrajError(f"--gain {k}: controller {controller} takes the gains "
+                               f"{', '.join(known)}", field=f"gains.{k}", value=k,
+                               expected=", ".join(known))
+        a = np.asarray(v, dtype=float) if isinstance(v, int | float | list | tuple) \
+            and not isinstance(v, bool) else np.array([np.nan])
+        if a.ndim > 1 or a.size == 0 or not np.all(np.isfinite(a)) or np.any(a <= 0):
+            raise ArmtrajError(f"--gain {k}: expected a number > 0 or a list of them (one per "
+                               f"joint), got {v!r}", field=f"gains.{k}", value=v)
+
+
 def validate_options(options: SimulationOptions) -> None:
     """Check what can be checked before planning: names, times, rates and the bandwidth.
 
@@ -220,6 +268,8 @@ def validate_options(options: SimulationOptions) -> None:
     """
     if options.controller not in _controller_classes():
         controller_by_name(options.controller, None)  # type: ignore[arg-type]  # raises
+    if options.gains:
+        _check_gains(options.controller, options.gains)
     _interpolation(options.interpolation)
     if options.load_change_time is not None and not options.payload_mass:
         raise ArmtrajError(
@@ -322,7 +372,8 @@ def simulate_plan(
         disturbances.append(JointTorqueNoise(std=options.noise))
     q_start = np.asarray(plan.trajectory.sample(0.0).q, dtype=float).reshape(-1, robot.dof)[0]
     bw = controller_bandwidth(options.controller, options.bandwidth)
-    controller = controller_by_name(options.controller, robot, bandwidth_hz=bw, q_tune=q_start)
+    controller = controller_by_name(options.controller, robot, bandwidth_hz=bw, q_tune=q_start,
+                                    gains=options.gains)
     try:
         result = simulate(
             robot,

@@ -22,6 +22,7 @@ Ray is imported only when a :class:`RayBackend` is used (``pip install armtraj[r
 
 from __future__ import annotations
 
+import itertools
 import multiprocessing
 import os
 import signal
@@ -122,6 +123,17 @@ def _call(fn: Callable[[Any], Any], index: int, payload: Any) -> tuple[int, Any,
         tail = "" if isinstance(exc, ArmtrajError) else " | " + " ".join(
             traceback.format_exc(limit=-2).split())[-1500:]
         return index, None, (type(exc).__name__, " ".join(msg.split()) + tail)
+
+
+#: Tasks per Ray task: a Ray task costs a few milliseconds of scheduling and transfer on top of
+#: its work (about 8.6 ms per case one by one on this 2-core machine), so cases go in batches.
+RAY_BATCH = 8
+
+
+def _call_batch(fn: Callable[[Any], Any], batch: list[tuple[int, Any]]
+                ) -> list[tuple[int, Any, Any]]:
+    """Run a batch of tasks in a Ray worker, each as :func:`_call` does."""
+    return [_call(fn, index, payload) for index, payload in batch]
 
 
 def _worker_init() -> None:
@@ -301,33 +313,34 @@ def _run_ray(fn: Callable[[Any], Any], tasks: Iterable[tuple[int, Any]], backend
                                value=backend.address) from None
         started = True
     try:
-        remote = ray.remote(max_retries=max_retries, retry_exceptions=False)(_call)
+        remote = ray.remote(max_retries=max_retries, retry_exceptions=False)(_call_batch)
         fn_ref = ray.put(fn)
         limit = max(2, 4 * int(ray.cluster_resources().get("CPU", 1)))
-        pending: dict[Any, int] = {}
+        pending: dict[Any, list[int]] = {}
         source = iter(tasks)
         exhausted = False
         try:
             while True:
                 while not exhausted and len(pending) < limit:
-                    try:
-                        index, payload = next(source)
-                    except StopIteration:
+                    batch = list(itertools.islice(source, RAY_BATCH))
+                    if not batch:
                         exhausted = True
                         break
-                    pending[remote.remote(fn_ref, index, payload)] = index
+                    pending[remote.remote(fn_ref, batch)] = [i for i, _p in batch]
                 if not pending:
                     break
                 done, _ = ray.wait(list(pending), num_returns=1)
                 for ref in done:
-                    index = pending.pop(ref)
+                    indices = pending.pop(ref)
                     try:
-                        _, value, raised = ray.get(ref)
+                        results = ray.get(ref)
                     except ray.exceptions.RayError:
-                        # the worker died on every try Ray gave it
-                        emit(Outcome(index, lost=True, attempts=1 + max_retries))
+                        # the worker died on every try Ray gave it: the batch is lost
+                        for index in indices:
+                            emit(Outcome(index, lost=True, attempts=1 + max_retries))
                         continue
-                    emit(Outcome(index, value, raised))
+                    for index, value, raised in results:
+                        emit(Outcome(index, value, raised))
         except BaseException:
             for ref in pending:
                 ray.cancel(ref, force=True)

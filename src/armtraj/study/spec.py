@@ -51,7 +51,7 @@ STUDY_KEYS = ("name", "description", "seed", "programs", "robots", "check", "sim
 #: noise seed is each case's own).
 SIM_KEYS = ("controller", "payload_mass", "load_change_time", "friction", "tool_force", "noise",
             "rate", "interpolation", "bandwidth_hz", "tool_force_time", "hold_time",
-            "settle_time")
+            "settle_time", "gains")
 #: The random distributions (``{uniform: [low, high]}`` and so on).
 DISTRIBUTIONS = ("uniform", "normal", "integers", "choice")
 _POSE_KEYS = ("xyz", "rpy", "rpy_deg", "quaternion")
@@ -238,7 +238,11 @@ class Study:
         if self.simulated:
             sim = dict(self.simulate or {})
             for path, v in params.items():
-                if path.startswith("simulate."):
+                if path.startswith("simulate.gains."):  # one gain of the controller
+                    gains = dict(sim.get("gains") or {})
+                    gains[path.removeprefix("simulate.gains.")] = v
+                    sim["gains"] = gains
+                elif path.startswith("simulate."):
                     sim[path.removeprefix("simulate.")] = v
         overrides = tuple((k, v) for k, v in params.items() if not k.startswith("simulate."))
         label, program = self.programs[i_prog]
@@ -535,13 +539,15 @@ def sim_options(settings: dict[str, Any], seed: int) -> Any:
         if k == "tool_force":
             ok = v is None or (isinstance(v, list) and len(v) == 3 and all(
                 isinstance(x, int | float) and not isinstance(x, bool) for x in v))
+        elif k == "gains":
+            ok = v is None or isinstance(v, dict)
         elif want_str:
             ok = isinstance(v, str)
         else:
             ok = v is None or (isinstance(v, int | float) and not isinstance(v, bool))
         if not ok:
             what = ("3 numbers (N)" if k == "tool_force" else "a name" if want_str
-                    else "a number")
+                    else "a mapping of gains (kp: 400, ...)" if k == "gains" else "a number")
             raise ArmtrajError(f"simulate.{k}: expected {what}, got {v!r}", field=f"simulate.{k}",
                                value=v, expected=what)
     options = SimulationOptions(seed=seed, **kw)
@@ -638,6 +644,21 @@ def parse_study(text: str, *, source: str = "<study>", base_dir: str | Path | No
     return study
 
 
+def _check_gain(study: Study, path: str, gain: str) -> None:
+    """A varied gain must be one every controller of the study takes."""
+    from armtraj.program.simulate import _controller_classes, controller_gain_names
+
+    varied = [p for p in study.parameters if p.path == "simulate.controller"]
+    names = ({str(v) for v in varied[0].values} if varied
+             else {str((study.simulate or {}).get("controller", ""))})
+    for c in sorted(n for n in names if n in _controller_classes()):
+        known = controller_gain_names(c)
+        if gain not in known:
+            raise StudyError(f"{study.source}: vary: {path}: controller {c} takes the gains "
+                             f"{', '.join(known)}", field=f"vary.{path}", value=gain,
+                             expected=", ".join(known))
+
+
 def _check_fields(study: Study) -> None:
     from armtraj.program.validation import suggest
 
@@ -645,6 +666,9 @@ def _check_fields(study: Study) -> None:
     for p in study.parameters:
         if p.simulated:
             key = p.path.removeprefix("simulate.")
+            if key.startswith("gains.") and len(key) > len("gains."):
+                _check_gain(study, p.path, key.removeprefix("gains."))
+                continue
             if key not in SIM_KEYS:
                 near = suggest(key, SIM_KEYS)
                 hint = f" (did you mean 'simulate.{near}'?)" if near else ""
