@@ -118,14 +118,27 @@ class ConstraintSet:
         Raises:
             ArmtrajError: A tool or torque limit without a robot, or the dofs differ.
         """
-        cons = tuple(build_constraints(robot, limits, registry))
+        return cls.of_constraints(limits, tuple(build_constraints(robot, limits, registry)))
+
+    @classmethod
+    def of_constraints(cls, limits: Limits, cons: tuple[StageConstraint, ...], *,
+                       compiled_check: bool = True) -> ConstraintSet:
+        """The set of given stage constraints (``limits``: what they stand for, for messages).
+
+        Args:
+            limits: The limits the constraints come from.
+            cons: The stage constraints, in the solver's order.
+            compiled_check: Describe the compiled dense check when every constraint has one
+                (``False``: the solver checks each constraint's ratios in NumPy).
+        """
         needs: list[str] = []
         for c in cons:
             needs.extend(n for n in c.needs if n not in needs)
         offsets = np.cumsum([0] + [len(c.names) for c in cons])
         offsets.setflags(write=False)
         return cls(limits, cons, tuple(n for c in cons for n in c.names), offsets,
-                   tuple(needs), CompiledCheck.of(cons), any(c.needs for c in cons))
+                   tuple(needs), CompiledCheck.of(cons) if compiled_check else None,
+                   any(c.needs for c in cons))
 
     def require(self, robot: Robot | None) -> None:
         """Check that the set can be used with ``robot`` (the checks of :meth:`build`).

@@ -214,13 +214,7 @@ def piecewise_constraints(robot: Robot | None, breaks: Sequence[float],
     per = [tuple(build_constraints(robot, x, SOLVER_ORDER)) for x in distinct]
     cons = tuple(PiecewiseConstraint(np.asarray(breaks, dtype=float), list(group), which)
                  for group in zip(*per, strict=True))
-    needs: list[str] = []
-    for c in cons:
-        needs.extend(n for n in c.needs if n not in needs)
-    offsets = np.cumsum([0] + [len(c.names) for c in cons])
-    offsets.setflags(write=False)
-    return ConstraintSet(env, cons, tuple(n for c in cons for n in c.names), offsets,
-                         tuple(needs), None, any(c.needs for c in cons))
+    return ConstraintSet.of_constraints(env, cons, compiled_check=False)
 
 
 class PathSpeedBound(StageConstraint):
@@ -303,7 +297,4 @@ def path_bound_constraints(breaks: Sequence[float], bounds: Sequence[tuple[float
     which = [pairs.index(x) for x in bounds]
     cons = (PiecewiseConstraint(b, [PathSpeedBound(v) for v, _a in pairs], which),
             PiecewiseConstraint(b, [PathAccelerationBound(a) for _v, a in pairs], which))
-    offsets = np.cumsum([0] + [len(c.names) for c in cons])
-    offsets.setflags(write=False)
-    return ConstraintSet(limits, cons, tuple(n for c in cons for n in c.names), offsets, (),
-                         None, False)
+    return ConstraintSet.of_constraints(limits, cons, compiled_check=False)
