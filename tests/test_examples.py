@@ -42,7 +42,7 @@ def test_examples_cover_every_move_kind_and_form():
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
 def test_example_plans_and_passes_the_dense_check(path):
-    # (the `armtraj check` command of every example: test_example_runs_plan_check_and_simulate)
+    # (the `armtraj check` command of every example: test_example_runs_plan_and_check)
     plan = plan_program(read_program(path))
     for k, (pm, rep) in enumerate(zip(plan.moves, plan.check(), strict=True)):
         assert rep.ok, f"{pm.move.label}\n{rep.summary()}"
@@ -122,16 +122,15 @@ def test_reproduce_writes_the_comparison(paper_reproduced):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
-def test_example_runs_plan_check_and_simulate(path, tmp_path, capsys):
-    """Every shipped example runs each command a user tries first (examples are tests)."""
+def test_example_runs_plan_and_check(path, tmp_path, capsys):
+    """Every shipped example runs the commands a user tries first (examples are tests).
+
+    `armtraj simulate` of every example, with two controllers, is
+    tests/test_sim_hardening.py::test_every_example_simulates (the library calls the command
+    makes, and its outputs); the command's own printing and files: tests/test_cli.py.
+    """
     assert main(["plan", str(path), "-o", str(tmp_path / "plan")]) == 0, capsys.readouterr().err
     assert (tmp_path / "plan" / "report.html").exists()
-    assert main(["check", str(path)]) == 0, capsys.readouterr().err
     capsys.readouterr()
-    out = tmp_path / "sim"
-    argv = ["simulate", str(path), "--controller", "computed_torque", "-o", str(out)]
-    assert main([*argv, "--no-plots"]) == 0, capsys.readouterr().err
-    printed = capsys.readouterr().out
-    assert printed.startswith(("PASS", "FAIL"))
-    m = json.loads((out / "tracking.json").read_text())["controllers"]["computed_torque"]
-    assert np.isfinite(m["max_position_error_m"]) and m["passed"] == printed.startswith("PASS")
+    assert main(["check", str(path)]) == 0, capsys.readouterr().err
+    assert capsys.readouterr().out.startswith(f"{path}: OK")
