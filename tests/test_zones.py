@@ -483,3 +483,23 @@ def test_hard_zone_cases(case):
     if plan.program.profile.value in ("optimal", "trapezoid") and case.get("compare_stops", True):
         stops = plan_program(parse_program(re.sub(r"\n *blend.*", "", case["program"])))
         assert plan.duration <= 1.5 * stops.duration
+
+
+def test_a_move_its_corners_leave_alone_is_timed_as_with_stops():
+    """Both corners of the middle move are stops (a reversal, a pure reorientation): it is
+    planned bit for bit as the same move in a program without zones (trapezoid)."""
+    text = """profile: trapezoid
+moves:
+  - lin: {xyz: [0.45, -0.20, -0.10]}
+    blend: z50
+  - lin: {xyz: [0.45, -0.20, -0.25]}
+    blend: z20
+  - lin: {xyz: [0.45, -0.20, -0.25], rpy_deg: [180, 0, 30]}
+"""
+    zoned = plan_text(text)
+    assert [z.kind for z in zoned.zones] == ["stop", "stop"]
+    import re
+
+    plain = plan_text(re.sub(r"\n *blend.*", "", text))
+    for a, b in zip(zoned.moves, plain.moves, strict=True):
+        assert a.duration == b.duration and type(a.scaling) is type(b.scaling)

@@ -505,6 +505,9 @@ def _chain_timing(robot: Robot, path: Any, moves: list[Move],
     from armtraj.motion.kinds import time_law
 
     profile = moves[0].profile
+    if len(moves) == 1:  # a move its corners left alone: timed exactly as a move with stops
+        scaling, result = time_law(robot, path, moves[0].limits, profile)
+        return scaling, result, moves[0].limits
     tight = Limits.tightest(m.limits for m in moves)
     breaks, stretch = [0.0], []
     for i, m in enumerate(moves):
