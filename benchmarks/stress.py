@@ -21,7 +21,17 @@ non-zero boundary speeds included) plus random joint jerk limits, timed by the t
 solver (:func:`armtraj.timing.topp3.solve_time_optimal_jerk`) and re-checked like the jerk tier
 (the end speeds as given, the path acceleration 0 at both ends).
 
-Run: ``.venv/bin/python benchmarks/stress.py [--tier all|topp|jerk|jerk3] [--count 10000]
+**Zones tier.** Seeded random motion programs of 2 to 8 moves joined by approximation zones
+(PUMA 560, KR 6 R700, UR5, IRB 2600; LIN, CIRC with a bounded bulge, PTP to poses and joints,
+tiny moves that turn the tool fast, reversals, pure reorientations; zones from 0.5 mm to
+200 mm, orientation and joint zones; profiles optimal, trapezoid, quintic and s-curve, joint jerk
+limits and per-move speeds on some): each is planned (:func:`armtraj.program.plan_program`),
+every move densely checked under its own limits, and every zone's executed tool held within
+its radius plus g_p of its corner point. Typed refusals of the geometry (unreachable targets,
+joint limits, singularities) count as path errors; a zone that makes planning fail, a limit
+excess or a crash fails the tier.
+
+Run: ``.venv/bin/python benchmarks/stress.py [--tier all|topp|jerk|jerk3|zones] [--count 10000]
 [--jerk-count 3000] [--jerk3-count 300] [--jobs 2] [--ray ADDRESS] [--seed 0]``. The problems
 run through the study backends (:mod:`armtraj.study.backend`): the local pool, or Ray (whose
 workers must import ``tests/test_topp_util.py``: ``PYTHONPATH=tests``).
@@ -217,6 +227,97 @@ def run_jerk3(seed: int) -> tuple[str, str, float, str]:
     return _checked(robot, path, lim, res.scaling, kind, seed, sd0, sd1)
 
 
+#: The zones tier's robots: start configuration (deg), its tool point (m), half-size of the box
+#: the targets are drawn in (m).
+ZONE_ROBOTS = {
+    "puma560": ([0, 45, -180, 0, 45, 0], [0.5963, -0.1501, -0.0144], 0.09),
+    "kr6_r700_sixx": ([0, -90, 90, 0, 45, 0], [0.4466, 0.0, 0.6934], 0.12),
+    "ur5": ([0, -90, 90, -90, -90, 0], [-0.4869, -0.1091, 0.4319], 0.15),
+    "irb2600": ([0, 0, 0, 0, 45, 0], [1.0051, 0.0, 1.1999], 0.25),
+}
+
+
+def zone_program(seed: int) -> tuple[str, str]:
+    """``(robot name, program text)`` of the zones tier's problem ``seed``."""
+    rng = np.random.default_rng(3 * 10**6 + seed)
+    name = list(ZONE_ROBOTS)[seed % len(ZONE_ROBOTS)]
+    start, p0, box = ZONE_ROBOTS[name]
+    jerk = rng.random() < 0.25
+    profile = str(rng.choice(["optimal", "optimal", "trapezoid", "quintic"] if not jerk
+                             else ["optimal", "scurve", "quintic"]))
+    lim = ("joint_velocity: 1.5, joint_acceleration: 4.0, tool_speed: 0.8, "
+           "tool_acceleration: 4.0" + (", joint_jerk: 60.0" if jerk else ""))
+    lines = [f"robot: {name}", f"limits: {{{lim}}}", f"start: {{joints_deg: {start}}}",
+             f"profile: {profile}", "moves:"]
+    zones = ["z1", "z5", "z10", "z50", "z100", "z200", "0.0005", "0.07"]
+    p = np.asarray(p0, dtype=float)
+    n = int(rng.integers(2, 9))
+    for k in range(n):
+        q = np.asarray(p0) + rng.uniform(-box, box, 3)
+        r = rng.random()
+        if r < 0.08:  # a tiny move that turns the tool by tens of degrees
+            q = p + rng.normal(0.0, 5e-5, 3)
+            lines.append(f"  - lin: {{xyz: {q.round(6).tolist()}, rpy_deg: "
+                         f"{rng.uniform(-40, 40, 3).round(2).tolist()}}}")
+        elif r < 0.16 and k > 0:  # back the way it came
+            q = p - (q - p) * 0.5
+            lines.append(f"  - lin: {{xyz: {q.round(4).tolist()}}}")
+        elif r < 0.36:
+            lines.append(f"  - ptp: {{xyz: {q.round(4).tolist()}}}")
+        elif r < 0.44:
+            qj = np.asarray(start) + rng.uniform(-12, 12, 6)
+            lines.append(f"  - ptp: {{joints_deg: {qj.round(2).tolist()}}}")
+            q = None
+        elif r < 0.66:
+            c = q - p
+            nn = np.cross(c, rng.normal(size=3))
+            nn /= np.linalg.norm(nn)
+            via = 0.5 * (p + q) + nn * rng.uniform(0.1, 0.4) * np.linalg.norm(c)
+            lines.append(f"  - circ: {{via: {{xyz: {via.round(4).tolist()}}}, "
+                         f"to: {{xyz: {q.round(4).tolist()}}}}}")
+        else:
+            lines.append(f"  - lin: {{xyz: {q.round(4).tolist()}}}")
+        if rng.random() < 0.2:
+            lines.append(f"    speed: {rng.uniform(0.1, 0.5):.2f}")
+        if k < n - 1:
+            lines.append(f"    blend: {zones[rng.integers(len(zones))]}")
+            if rng.random() < 0.2:
+                lines.append(f"    blend_angle_deg: {rng.uniform(1, 30):.1f}")
+            if rng.random() < 0.2:
+                lines.append(f"    blend_joint_deg: {rng.uniform(1, 20):.1f}")
+        if q is not None:
+            p = q
+    return name, "\n".join(lines) + "\n"
+
+
+def run_zones(seed: int) -> tuple[str, str, float, str]:
+    """One problem of the zones tier (see the module docstring)."""
+    from armtraj.errors import JointLimitError, SingularityError, UnreachableError
+    from armtraj.program import parse_program, plan_program
+
+    name, text = zone_program(seed)
+    try:
+        plan = plan_program(parse_program(text, source=f"zones-{seed}"))
+    except (UnreachableError, JointLimitError, SingularityError) as e:
+        return "path_error", name, 0.0, type(e).__name__
+    except ArmtrajError as e:
+        return "typed_error", name, 0.0, str(e)[:200]
+    except Exception:  # noqa: BLE001 - counted as a crash
+        return "crash", name, 0.0, traceback.format_exc(limit=4)
+    try:
+        reps = plan.check()
+        w = max(e.ratio for rep in reps for e in rep.entries if e.limited
+                and not e.quantity.startswith("path_"))
+        ok = all(rep.ok for rep in reps) and all(
+            z.kind == "stop" or z.max_distance <= z.radius + plan.program.g_p
+            for z in plan.zones)
+    except Exception:  # noqa: BLE001
+        return "crash", name, 0.0, traceback.format_exc(limit=4)
+    if not ok:
+        return "excess", name, w - 1, f"seed {seed}"
+    return "solved", name, w - 1, ""
+
+
 def _tier(title: str, fn, seeds: range, backend, kinds: tuple[str, ...]) -> bool:
     """Run one tier and print its counts; ``True`` when it had no crash and no excess.
 
@@ -263,11 +364,13 @@ def _tier(title: str, fn, seeds: range, backend, kinds: tuple[str, ...]) -> bool
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--tier", choices=("all", "topp", "jerk", "jerk3"), default="all")
+    ap.add_argument("--tier", choices=("all", "topp", "jerk", "jerk3", "zones"), default="all")
     ap.add_argument("--count", type=int, default=10000, help="problems of the time-optimal tier")
     ap.add_argument("--jerk-count", type=int, default=3000, help="problems of the jerk tier")
     ap.add_argument("--jerk3-count", type=int, default=300,
                     help="problems of the third-order tier")
+    ap.add_argument("--zones-count", type=int, default=200,
+                    help="programs of the zones tier")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--ray", default=None, metavar="ADDRESS",
                     help="run on Ray ('auto' or a cluster address) instead of the local pool")
@@ -287,6 +390,10 @@ def main(argv: list[str] | None = None) -> int:
         ok &= _tier("third-order stress", run_jerk3,
                     range(args.seed, args.seed + args.jerk3_count), backend,
                     ("line", "spline", "lin", "arc"))
+    if args.tier in ("all", "zones"):
+        ok &= _tier("zones stress", run_zones,
+                    range(args.seed, args.seed + args.zones_count), backend,
+                    tuple(ZONE_ROBOTS))
     return 0 if ok else 1
 
 
