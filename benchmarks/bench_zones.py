@@ -27,6 +27,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from stress import circ_line  # the stress tier's arcs (this folder is on the path)
 
 from armtraj.program import parse_program, plan_program, read_program
 from armtraj.program.plan import move_type
@@ -116,12 +117,7 @@ def random_program(n: int, seed: int = 2) -> str:
         if r < 0.15:
             lines.append(f"  - ptp: {{xyz: {q.round(4).tolist()}}}")
         elif r < 0.4:  # an arc whose bulge is 15-40 % of its chord: it stays in the box
-            c = q - p
-            n_ = np.cross(c, rng.normal(size=3))
-            n_ /= np.linalg.norm(n_)
-            via = 0.5 * (p + q) + n_ * rng.uniform(0.15, 0.4) * np.linalg.norm(c)
-            lines.append(f"  - circ: {{via: {{xyz: {via.round(4).tolist()}}}, "
-                         f"to: {{xyz: {q.round(4).tolist()}}}}}")
+            lines.append(circ_line(p, q, rng, (0.15, 0.4)))
         else:
             lines.append(f"  - lin: {{xyz: {q.round(4).tolist()}}}")
         p = q

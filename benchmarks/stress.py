@@ -237,6 +237,18 @@ ZONE_ROBOTS = {
 }
 
 
+def circ_line(p: np.ndarray, q: np.ndarray, rng: np.random.Generator, bulge: tuple[float, float]
+              ) -> str:
+    """A program's CIRC from ``p`` to ``q`` through a via point off the chord's middle by a
+    random share ``bulge`` of the chord, in a random plane: an arc that stays near its ends."""
+    c = q - p
+    n = np.cross(c, rng.normal(size=3))
+    n /= np.linalg.norm(n)
+    via = 0.5 * (p + q) + n * rng.uniform(*bulge) * np.linalg.norm(c)
+    return (f"  - circ: {{via: {{xyz: {via.round(4).tolist()}}}, "
+            f"to: {{xyz: {q.round(4).tolist()}}}}}")
+
+
 def zone_program(seed: int) -> tuple[str, str]:
     """``(robot name, program text)`` of the zones tier's problem ``seed``."""
     rng = np.random.default_rng(3 * 10**6 + seed)
@@ -269,12 +281,7 @@ def zone_program(seed: int) -> tuple[str, str]:
             lines.append(f"  - ptp: {{joints_deg: {qj.round(2).tolist()}}}")
             q = None
         elif r < 0.66:
-            c = q - p
-            nn = np.cross(c, rng.normal(size=3))
-            nn /= np.linalg.norm(nn)
-            via = 0.5 * (p + q) + nn * rng.uniform(0.1, 0.4) * np.linalg.norm(c)
-            lines.append(f"  - circ: {{via: {{xyz: {via.round(4).tolist()}}}, "
-                         f"to: {{xyz: {q.round(4).tolist()}}}}}")
+            lines.append(circ_line(p, q, rng, (0.1, 0.4)))
         else:
             lines.append(f"  - lin: {{xyz: {q.round(4).tolist()}}}")
         if rng.random() < 0.2:
